@@ -1,0 +1,56 @@
+"""Field lists of the stamped named vectors (``sensor_msgs/JointState`` used as a record).
+
+``name[i]`` is the field, ``position[i]`` its value. Adding a field at the end keeps old bags
+readable; readers look fields up by name, never by index.
+"""
+
+from __future__ import annotations
+
+CONTROL_FIELDS: tuple[str, ...] = (
+    "t",  # controller time of the sample, s (the stamp of the IMU sample used)
+    "x1",  # phi - phi_d, rad (eq. 4)
+    "x2",  # phi_dot - phi_d_dot, rad/s (eq. 4)
+    "s",  # sliding variable (eq. 5)
+    "zeta1",  # s (eq. 9)
+    "zeta2",  # s^(q1/p1) (eq. 9)
+    "u_tsmc",  # u_eq + u_r with the paper's gains (eq. 5)
+    "u_adp",  # -(kappa . zeta): the self-learning part actually applied (eq. 9)
+    "u",  # u_tsmc + u_adp (eq. 9)
+    "tau",  # wheel torque command, N m (eq. 4 inverted consistently with eq. 3)
+    "d_alpha1",  # applied kappa[0]
+    "d_beta1",  # applied kappa[1]
+    "kappa_valid",  # 1 if a fresh valid correction was applied, 0 if plain TSMC
+    "V_c",  # running cost of eq. 11 as seen by the controller, rectangle rule
+    "rejected_kappa",  # count of gain corrections refused so far
+    "rejected_state",  # count of state samples refused so far
+    "mode",  # controller mode index, see rwbr_control.modes
+)
+
+LEARNER_FIELDS: tuple[str, ...] = (
+    "t",
+    "Wc_norm",
+    "Wa_norm",
+    "residual",
+    "update_time_ms",
+    "iteration",
+    "exploring",
+    "d_alpha1",
+    "d_beta1",
+    "samples_rejected",
+)
+
+SIM_FIELDS: tuple[str, ...] = (
+    "t",
+    "phi",
+    "phi_dot",
+    "theta",
+    "theta_dot",
+    "tau_cmd",
+    "tau_applied",
+    "d1",
+    "d2",
+    "fell",
+    "cmd_stale",
+    "cmd_rejected",
+    "V_c",  # ground-truth cost of eq. 11 needs u; the sim only knows tau, so this is NaN
+)

@@ -1,0 +1,36 @@
+"""ament_python package ``rwbr``: ``colcon build`` puts every executable in ``lib/rwbr``."""
+
+from glob import glob
+
+from setuptools import find_packages, setup
+
+PACKAGE = "rwbr"
+
+setup(
+    name=PACKAGE,
+    version="0.1.0",
+    packages=find_packages(exclude=["tests", "tests.*", "benchmarks"]),
+    data_files=[
+        ("share/ament_index/resource_index/packages", [f"resource/{PACKAGE}"]),
+        (f"share/{PACKAGE}", ["package.xml"]),
+        (f"share/{PACKAGE}/config", glob("config/*.yaml")),
+        (f"share/{PACKAGE}/launch", glob("launch/*.yaml")),
+    ],
+    install_requires=["setuptools"],
+    zip_safe=True,
+    maintainer="rwbr developers",
+    maintainer_email="rwbr@example.org",
+    description="RWBR balancing with online robust self-learning TSMC (RS-TSMC) on ROS 2",
+    license="Apache-2.0",
+    tests_require=["pytest"],
+    entry_points={
+        "console_scripts": [
+            "rwbr = rwbr_tools.cli:main",
+            "plant_sim = rwbr_sim.sim_node:main",
+            "tsmc_controller = rwbr_control.tsmc_node:main",
+            "radp_learner = rwbr_learner.learner_node:main",
+            "recorder = rwbr_bag.recorder_node:main",
+            "hil_bridge = rwbr_sim.hil_bridge:main",
+        ],
+    },
+)
