@@ -1,0 +1,1 @@
+"""Command-line tools of rwbr: the ``rwbr`` console script and its subcommands."""

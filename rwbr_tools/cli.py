@@ -1,0 +1,52 @@
+"""The ``rwbr`` command: one entry point, a subcommand per tool.
+
+Each tool module provides ``register(subparsers)``, which adds its subcommand(s) and sets
+``func`` on the parser to a callable ``(argparse.Namespace) -> int``. Modules are imported lazily
+so that ``rwbr experiment`` never imports rclpy.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+
+#: Modules that register subcommands, in the order ``--help`` lists them.
+TOOL_MODULES: tuple[str, ...] = (
+    "rwbr_tools.experiment_cli",
+    "rwbr_tools.up_cli",
+    "rwbr_bag.cli",
+)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The ``rwbr`` parser with every available subcommand."""
+    parser = argparse.ArgumentParser(
+        prog="rwbr",
+        description="Reaction wheel bicycle robot balancing with RS-TSMC: batch experiments, "
+        "the ROS 2 graph, and MCAP bag tools.",
+    )
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    for name in TOOL_MODULES:
+        try:
+            module = importlib.import_module(name)
+        except ModuleNotFoundError as exc:
+            if exc.name != name:  # a real missing dependency inside the module: say so
+                raise
+            continue
+        module.register(sub)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run the ``rwbr`` command line; returns the exit code."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if not getattr(args, "func", None):
+        parser.print_help()
+        return 2
+    return int(args.func(args) or 0)
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())
