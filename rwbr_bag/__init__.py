@@ -1,0 +1,14 @@
+"""rwbr bag tools: a rosbag2-compatible MCAP recorder and tools to inspect, recover, replay and plot.
+
+Modules:
+    schema        ``ros2msg`` schema text and RIHS01 type hashes from the installed ``.msg`` files
+    metadata      rosbag2 ``metadata.yaml`` records (dataclasses) and their YAML form
+    writer        :class:`~rwbr_bag.writer.BagWriter`, the MCAP bag writer (split, flush, close)
+    reader        iterate a bag's messages in time order, decode named vectors (no rclpy)
+    recorder_node the ``recorder`` ROS 2 node
+    recover       turn a bag left by a hard kill into a complete one
+    info          ``rwbr bag info``
+    replay        ``rwbr replay``
+    plot          ``rwbr plot``
+    cli           registers the subcommands on the ``rwbr`` command
+"""

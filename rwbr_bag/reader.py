@@ -1,0 +1,173 @@
+"""Read rwbr bags without ROS: messages in log-time order, channel info, named-vector series.
+
+Works on a bag directory (``metadata.yaml`` + ``.mcap`` files, or just the ``.mcap`` files) and on
+a bare ``.mcap`` file. Decoding uses mcap-ros2-support's dynamic CDR decoder, so no rclpy.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from collections.abc import Iterable, Iterator
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import yaml
+from mcap.reader import make_reader
+
+from rwbr_bag.metadata import METADATA_FILE, read_metadata
+
+
+@dataclass(frozen=True)
+class BagMessage:
+    """One recorded message, still serialized."""
+
+    topic: str
+    type: str
+    log_time_ns: int
+    publish_time_ns: int
+    sequence: int
+    data: bytes
+
+
+@dataclass(frozen=True)
+class ChannelInfo:
+    """What the bag says about one topic."""
+
+    topic: str
+    type: str
+    offered_qos_profiles: list[dict[str, Any]]
+    type_hash: str
+    schema_text: str
+
+
+def _file_index(path: Path) -> tuple[int, str]:
+    m = re.search(r"_(\d+)\.mcap$", path.name)
+    return (int(m.group(1)) if m else -1, path.name)
+
+
+def bag_files(bag: str | Path) -> list[Path]:
+    """The ``.mcap`` files of a bag in order (from ``metadata.yaml`` if present)."""
+    bag = Path(bag)
+    if bag.is_file():
+        return [bag]
+    if not bag.is_dir():
+        raise FileNotFoundError(f"no bag at {bag}")
+    if (bag / METADATA_FILE).is_file():
+        files = [bag / f.path for f in read_metadata(bag).files]
+        if files and all(f.is_file() for f in files):
+            return files
+    files = sorted(bag.glob("*.mcap"), key=_file_index)
+    if not files:
+        raise FileNotFoundError(f"no .mcap files in {bag}")
+    return files
+
+
+def channels(bag: str | Path) -> dict[str, ChannelInfo]:
+    """Topic name to :class:`ChannelInfo`, from the summaries of the bag's files."""
+    out: dict[str, ChannelInfo] = {}
+    for path in bag_files(bag):
+        with open(path, "rb") as f:
+            summary = make_reader(f).get_summary()
+        if summary is None:
+            continue
+        for ch in summary.channels.values():
+            if ch.topic in out:
+                continue
+            schema = summary.schemas.get(ch.schema_id)
+            qos = yaml.safe_load(ch.metadata.get("offered_qos_profiles", "") or "[]") or []
+            out[ch.topic] = ChannelInfo(
+                topic=ch.topic,
+                type=schema.name if schema else "",
+                offered_qos_profiles=list(qos),
+                type_hash=ch.metadata.get("topic_type_hash", ""),
+                schema_text=schema.data.decode("utf-8") if schema else "",
+            )
+    return out
+
+
+def iter_messages(
+    bag: str | Path,
+    topics: Iterable[str] | None = None,
+    start_ns: int | None = None,
+    end_ns: int | None = None,
+) -> Iterator[BagMessage]:
+    """Messages of ``topics`` (all if None) with ``start_ns <= log_time < end_ns``, in log-time
+    order."""
+    wanted = list(topics) if topics is not None else None
+    for path in bag_files(bag):
+        with open(path, "rb") as f:
+            reader = make_reader(f)
+            for schema, channel, message in reader.iter_messages(
+                topics=wanted, start_time=start_ns, end_time=end_ns, log_time_order=True
+            ):
+                yield BagMessage(
+                    topic=channel.topic,
+                    type=schema.name if schema else "",
+                    log_time_ns=message.log_time,
+                    publish_time_ns=message.publish_time,
+                    sequence=message.sequence,
+                    data=message.data,
+                )
+
+
+class Decoder:
+    """Decode CDR payloads of a bag with mcap-ros2-support, one decoder per type."""
+
+    def __init__(self, bag: str | Path) -> None:
+        from mcap.records import Schema
+        from mcap_ros2.decoder import DecoderFactory
+
+        self._factory = DecoderFactory()
+        self._schemas = {
+            c.type: Schema(id=i + 1, name=c.type, encoding="ros2msg", data=c.schema_text.encode())
+            for i, c in enumerate(channels(bag).values())
+        }
+        self._decoders: dict[str, Any] = {}
+
+    def decode(self, msg: BagMessage) -> Any:
+        """The decoded message (attribute access like a ROS message)."""
+        dec = self._decoders.get(msg.type)
+        if dec is None:
+            dec = self._factory.decoder_for("cdr", self._schemas[msg.type])
+            if dec is None:
+                raise ValueError(f"cannot decode {msg.type}")
+            self._decoders[msg.type] = dec
+        return dec(msg.data)
+
+
+@dataclass
+class NamedSeries:
+    """A stamped named-vector topic as columns: ``stamp_s`` plus one list per field."""
+
+    topic: str
+    stamp_s: list[float] = field(default_factory=list)
+    log_time_s: list[float] = field(default_factory=list)
+    columns: dict[str, list[float]] = field(default_factory=dict)
+
+    def __len__(self) -> int:
+        return len(self.stamp_s)
+
+    def get(self, name: str) -> list[float]:
+        """The column ``name`` (NaN where a sample lacked the field)."""
+        return self.columns.get(name, [math.nan] * len(self))
+
+
+def read_named_series(bag: str | Path, topic: str) -> NamedSeries:
+    """Read a ``sensor_msgs/JointState`` named-vector topic (``name[i]`` -> ``position[i]``)."""
+    dec = Decoder(bag)
+    out = NamedSeries(topic)
+    for n, msg in enumerate(iter_messages(bag, [topic])):
+        m = dec.decode(msg)
+        out.stamp_s.append(m.header.stamp.sec + m.header.stamp.nanosec * 1e-9)
+        out.log_time_s.append(msg.log_time_ns * 1e-9)
+        for name, value in zip(m.name, m.position, strict=False):
+            col = out.columns.get(name)
+            if col is None:
+                col = out.columns[name] = [math.nan] * n
+            col.append(float(value))
+        for col in out.columns.values():  # fields missing from this sample
+            if len(col) < n + 1:
+                col.append(math.nan)
+    return out
