@@ -1,0 +1,1 @@
+"""Controller side of rwbr: the TSMC of eq. 5 (pure numpy core) and its 50 Hz ROS node."""

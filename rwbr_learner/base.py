@@ -1,0 +1,120 @@
+"""What every learner core consumes and produces (no rclpy import).
+
+A learner sees only the controller's sampled telemetry (:class:`ControlSample`, one per control
+period), never the plant model or its state, and at its own rate returns a gain correction
+kappa = [d_alpha1, d_beta1] inside K (:class:`LearnerOutput`). The same objects flow through the
+batch experiment (``rwbr_tools.episode``) and the ROS nodes (``rwbr_learner.learner_node``).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Protocol
+
+from rwbr_control.tsmc import ControlOutput
+
+
+@dataclass(frozen=True)
+class ControlSample:
+    """One controller telemetry sample (fields of msg_defs.fields.CONTROL_FIELDS)."""
+
+    t: float
+    x1: float
+    x2: float
+    s: float
+    zeta1: float
+    zeta2: float
+    u_tsmc: float
+    u_adp: float
+    u: float
+    d_alpha1: float = 0.0
+    d_beta1: float = 0.0
+    kappa_valid: bool = False
+
+    @classmethod
+    def from_output(cls, t: float, out: ControlOutput, kappa_valid: bool) -> ControlSample:
+        """The sample the controller publishes for output ``out`` at time ``t``."""
+        return cls(
+            t,
+            out.x1,
+            out.x2,
+            out.s,
+            out.zeta1,
+            out.zeta2,
+            out.u_tsmc,
+            out.u_adp,
+            out.u,
+            out.kappa[0],
+            out.kappa[1],
+            kappa_valid,
+        )
+
+    def is_finite(self) -> bool:
+        """True if every numeric field is finite."""
+        return all(
+            math.isfinite(v)
+            for v in (self.t, self.x1, self.x2, self.s, self.zeta1, self.zeta2, self.u_tsmc,
+                      self.u_adp, self.u, self.d_alpha1, self.d_beta1)
+        )
+
+
+@dataclass
+class LearnerOutput:
+    """A learner tick's result: kappa inside K and the learner's telemetry."""
+
+    kappa: tuple[float, float]
+    telemetry: dict[str, float] = field(default_factory=dict)
+
+
+class Learner(Protocol):
+    """The interface of every learner core."""
+
+    mode: str
+
+    def observe(self, sample: ControlSample) -> bool:
+        """Take one telemetry sample; return False (and count it) if it was rejected."""
+        ...
+
+    def tick(self, t: float) -> LearnerOutput:
+        """Run one learner step at time ``t`` and return the gain correction to publish."""
+        ...
+
+    def reset(self) -> None:
+        """Forget everything learned (weights back to their initial values)."""
+        ...
+
+    def state_dict(self) -> dict[str, list[float]]:
+        """Weights and counters, JSON-serialisable, for save/load."""
+        ...
+
+    def load_state_dict(self, state: dict[str, list[float]]) -> None:
+        """Restore what :meth:`state_dict` returned."""
+        ...
+
+
+class NullLearner:
+    """Plain TSMC: always kappa = 0. Used for mode ``tsmc`` so every mode has a learner."""
+
+    mode = "tsmc"
+
+    def __init__(self) -> None:
+        self.samples_rejected = 0
+
+    def observe(self, sample: ControlSample) -> bool:
+        if not sample.is_finite():
+            self.samples_rejected += 1
+            return False
+        return True
+
+    def tick(self, t: float) -> LearnerOutput:
+        return LearnerOutput((0.0, 0.0), {"t": t, "samples_rejected": self.samples_rejected})
+
+    def reset(self) -> None:
+        self.samples_rejected = 0
+
+    def state_dict(self) -> dict[str, list[float]]:
+        return {}
+
+    def load_state_dict(self, state: dict[str, list[float]]) -> None:
+        return None

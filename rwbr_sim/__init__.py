@@ -1,0 +1,1 @@
+"""Plant side of rwbr: the roll dynamics of eq. 1 (pure numpy core) and its ROS adapters."""

@@ -1,0 +1,199 @@
+"""One batch episode: plant + TSMC + learner in a loop, the way the ROS graph runs them.
+
+Timing (the same as the node graph, see docs/architecture.md): at each control tick t_k the
+controller reads the plant state, applies the freshest valid kappa (plain TSMC if none), and the
+plant holds the torque until t_k+1. The telemetry sample of t_k goes to the learner; when a
+learner tick is due at t_k, the learner returns a kappa that the controller applies from t_k+1 on
+(one control period of transport delay, as over DDS) until it expires after ``kappa_horizon``.
+
+V_c (eq. 11) is integrated with the plant: X^T Q X with the plant's RK4 sub-steps (trapezoid),
+r u^2 with u held over the control period (u is the controller's output, eq. 9).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import asdict, dataclass, field
+
+import numpy as np
+
+from rwbr_control.tsmc import KappaBounds, Tsmc, TsmcGains
+from rwbr_learner.base import ControlSample, Learner
+from rwbr_learner.factory import LearnerConfig, make_learner
+from rwbr_sim.disturbance import Disturbance
+from rwbr_sim.params import NOMINAL_PARAMS, TRUE_PARAMS, RwbrParams
+from rwbr_sim.plant import ActuatorLimits, PlantState, RwbrPlant
+
+CONTROLLERS: tuple[str, ...] = ("tsmc", "rs-tsmc", "r-tsmc", "s-tsmc")
+
+
+@dataclass(frozen=True)
+class EpisodeConfig:
+    """Everything that defines one run (defaults: the paper's section 4.1 where it says)."""
+
+    case: int = 1
+    controller: str = "rs-tsmc"
+    duration: float = 50.0
+    phi0: float = 0.1
+    phi_dot0: float = 0.0
+    control_hz: float = 50.0
+    learner_hz: float = 25.0
+    seed: int = 0
+    noise_std: float = 0.0
+    kappa_horizon: float = 0.1
+    const_kappa: tuple[float, float] | None = None
+    q_diag: tuple[float, float] = (1.0, 1.0)
+    r: float = 1.0
+    true_params: RwbrParams = TRUE_PARAMS
+    nominal_params: RwbrParams = NOMINAL_PARAMS
+    gains: TsmcGains = field(default_factory=TsmcGains)
+    bounds: KappaBounds = field(default_factory=KappaBounds)
+    limits: ActuatorLimits = field(default_factory=ActuatorLimits)
+    learner: LearnerConfig = field(default_factory=LearnerConfig)
+    max_step: float = 1e-3
+    fall_angle: float = math.pi / 3
+
+    def __post_init__(self) -> None:
+        if self.controller not in CONTROLLERS:
+            raise ValueError(f"controller must be one of {CONTROLLERS}, got {self.controller!r}")
+        if self.case not in (0, 1, 2):
+            raise ValueError(f"case must be 0, 1 or 2, got {self.case!r}")
+        for name in ("duration", "control_hz", "learner_hz", "kappa_horizon", "r"):
+            v = getattr(self, name)
+            if not (math.isfinite(v) and v > 0):
+                raise ValueError(f"{name} must be finite and > 0, got {v!r}")
+        ratio = self.control_hz / self.learner_hz
+        if abs(ratio - round(ratio)) > 1e-9 or round(ratio) < 1:
+            raise ValueError(
+                f"control_hz ({self.control_hz}) must be a whole multiple of learner_hz "
+                f"({self.learner_hz})"
+            )
+        if not (math.isfinite(self.phi0) and abs(self.phi0) < self.fall_angle):
+            raise ValueError(f"phi0 must be finite and inside the fall angle, got {self.phi0!r}")
+        if self.const_kappa is not None and not self.bounds.contains(self.const_kappa):
+            raise ValueError(f"const_kappa {self.const_kappa} is outside K")
+
+    def to_dict(self) -> dict[str, object]:
+        """A JSON-serialisable dict of every setting (enough to rerun)."""
+        d = asdict(self)
+        for k in ("true_params", "nominal_params", "gains", "bounds", "limits", "learner"):
+            d[k] = {kk: (str(vv) if isinstance(vv, float) and math.isinf(vv) else vv)
+                    for kk, vv in d[k].items()}
+        return d
+
+
+@dataclass
+class EpisodeResult:
+    """Outcome of one episode: the metrics of Table II and the time series for the figures."""
+
+    config: EpisodeConfig
+    V_c: float
+    V_c_state: float
+    V_c_effort: float
+    fell: bool
+    fell_at: float | None
+    peak_tau: float
+    peak_wheel_speed: float
+    peak_phi: float
+    kappa_applied_fraction: float
+    series: dict[str, np.ndarray]
+    learner_series: dict[str, np.ndarray]
+
+    def summary(self) -> dict[str, object]:
+        """The per-run record of ``rwbr experiment --json``."""
+        c = self.config
+        return {
+            "case": c.case,
+            "controller": c.controller if c.const_kappa is None else "const-kappa",
+            "const_kappa": list(c.const_kappa) if c.const_kappa is not None else None,
+            "control_hz": c.control_hz,
+            "learner_hz": c.learner_hz,
+            "duration": c.duration,
+            "phi0": c.phi0,
+            "seed": c.seed,
+            "noise_std": c.noise_std,
+            "V_c": self.V_c,
+            "V_c_state": self.V_c_state,
+            "V_c_effort": self.V_c_effort,
+            "fell": self.fell,
+            "fell_at": self.fell_at,
+            "peak_tau": self.peak_tau,
+            "peak_wheel_speed": self.peak_wheel_speed,
+            "peak_phi": self.peak_phi,
+            "kappa_applied_fraction": self.kappa_applied_fraction,
+            "settings": c.to_dict(),
+        }
+
+
+def build_learner(cfg: EpisodeConfig) -> Learner:
+    """The learner core for ``cfg.controller`` (plain TSMC gets the null learner)."""
+    return make_learner(
+        cfg.controller, cfg.learner, gains=cfg.gains, bounds=cfg.bounds, q_diag=cfg.q_diag,
+        r=cfg.r, learner_dt=1.0 / cfg.learner_hz, nominal=cfg.nominal_params,
+    )
+
+
+def run_episode(
+    cfg: EpisodeConfig, progress: Callable[[float], None] | None = None
+) -> EpisodeResult:
+    """Run one episode; ``progress(fraction)`` is called about 50 times if given."""
+    dist = Disturbance(case=cfg.case, noise_std=cfg.noise_std, seed=cfg.seed)
+    plant = RwbrPlant(
+        cfg.true_params, dist, PlantState(cfg.phi0, cfg.phi_dot0), cfg.limits, cfg.max_step,
+        cfg.fall_angle, cfg.q_diag,
+    )
+    ctrl = Tsmc(cfg.gains, cfg.nominal_params, cfg.bounds)
+    learner = build_learner(cfg)
+    dt = 1.0 / cfg.control_hz
+    every = round(cfg.control_hz / cfg.learner_hz)
+    n = round(cfg.duration * cfg.control_hz)
+    horizon = cfg.kappa_horizon
+    kappa: tuple[float, float] | None = None
+    kappa_t = -math.inf
+    r = cfg.r
+    names = ("t", "phi", "phi_dot", "x1", "x2", "s", "u_tsmc", "u_adp", "u", "tau",
+             "d_alpha1", "d_beta1", "V_c", "theta_dot")
+    rows = np.full((n, len(names)), np.nan)
+    lrows: list[dict[str, float]] = []
+    v_state = v_eff = 0.0
+    applied = 0
+    fell_at = None
+    peak_phi = 0.0
+    step_progress = max(1, n // 50)
+    for k in range(n):
+        t = k * dt
+        st = plant.state
+        valid = kappa is not None and (t - kappa_t) <= horizon + 1e-9
+        use = kappa if (valid and kappa is not None) else (0.0, 0.0)
+        if cfg.const_kappa is not None:
+            use, valid = cfg.const_kappa, True
+        out = ctrl.compute(st.phi, st.phi_dot, use)
+        res = plant.step(out.tau, dt)
+        v_state += res.x_cost
+        v_eff += r * out.u * out.u * dt
+        applied += valid
+        peak_phi = max(peak_phi, abs(st.phi))
+        rows[k] = (t, st.phi, st.phi_dot, out.x1, out.x2, out.s, out.u_tsmc, out.u_adp, out.u,
+                   out.tau, out.kappa[0], out.kappa[1], v_state + v_eff, st.theta_dot)
+        learner.observe(ControlSample.from_output(t, out, valid))
+        if k % every == 0:
+            lo = learner.tick(t)
+            kappa, kappa_t = lo.kappa, t
+            lrows.append({"t": t, **lo.telemetry, "d_alpha1": lo.kappa[0],
+                          "d_beta1": lo.kappa[1]})
+        if res.fell and fell_at is None:
+            fell_at = res.t
+            rows = rows[: k + 1]
+            break
+        if progress is not None and k % step_progress == 0:
+            progress(k / n)
+    if progress is not None:
+        progress(1.0)
+    series = {name: rows[:, i] for i, name in enumerate(names)}
+    keys = sorted({key for row in lrows for key in row})
+    lseries = {key: np.array([row.get(key, np.nan) for row in lrows]) for key in keys}
+    return EpisodeResult(
+        cfg, v_state + v_eff, v_state, v_eff, plant.fell, fell_at, plant.peak_tau,
+        plant.peak_wheel_speed, peak_phi, applied / max(1, len(rows)), series, lseries,
+    )
