@@ -1,4 +1,4 @@
-"""rwbr bag tools: a rosbag2-compatible MCAP recorder and tools to inspect, recover, replay and plot.
+"""rwbr bag tools: a rosbag2-compatible MCAP recorder; inspect, recover, replay and plot bags.
 
 Modules:
     schema        ``ros2msg`` schema text and RIHS01 type hashes from the installed ``.msg`` files

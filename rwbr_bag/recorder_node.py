@@ -1,0 +1,273 @@
+"""The ``recorder`` node: record rwbr topics as received into a rosbag2-style MCAP bag.
+
+Every selected topic is subscribed with ``raw=True`` (the CDR bytes as received, no
+deserialization) and a deep history (default 1000) so a slow moment does not drop messages. Each
+message is written with log time = DDS receive time and publish time = DDS source timestamp (from
+the rclpy ``MessageInfo``). Counts received/written per topic are published on ``/diagnostics``
+at 1 Hz. SIGINT or SIGTERM stops cleanly: pending messages are drained, the last file gets its
+summary and ``metadata.yaml`` is written.
+
+Run ``recorder -o DIR`` or ``python -m rwbr_bag.recorder_node -o DIR`` (``--help`` for options).
+"""
+
+from __future__ import annotations
+
+import argparse
+import signal
+import sys
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from msg_defs import DIAGNOSTICS, TopicSpec
+from msg_defs.qos import to_rclpy, to_yaml_dict
+from rwbr_bag.topics import select_topics
+from rwbr_bag.writer import DEFAULT_CHUNK_SIZE, DEFAULT_FLUSH_PERIOD_S, BagWriter
+
+NODE_NAME = "recorder"
+
+
+@dataclass
+class TopicCounts:
+    """What the recorder saw on one topic."""
+
+    received: int = 0
+    written: int = 0
+    bytes: int = 0
+    errors: int = 0
+
+
+@dataclass
+class RecorderOptions:
+    """Options of one recording."""
+
+    output: Path
+    topics: list[TopicSpec]
+    max_file_bytes: int = 0
+    max_file_duration_s: float = 0.0
+    chunk_size: int = DEFAULT_CHUNK_SIZE
+    flush_period_s: float = DEFAULT_FLUSH_PERIOD_S
+    depth: int = 1000
+    diagnostics: bool = True
+    drain_s: float = 2.0
+
+
+@dataclass
+class RecorderStats:
+    """Per-topic counts of a recording."""
+
+    topics: dict[str, TopicCounts] = field(default_factory=dict)
+
+    @property
+    def received(self) -> int:
+        return sum(c.received for c in self.topics.values())
+
+    @property
+    def written(self) -> int:
+        return sum(c.written for c in self.topics.values())
+
+
+def default_output() -> Path:
+    """``rwbr_YYYY_MM_DD-HH_MM_SS`` in the working directory, like rosbag2's default."""
+    return Path(time.strftime("rwbr_%Y_%m_%d-%H_%M_%S"))
+
+
+def _type_class(type_name: str) -> Any:
+    import importlib
+
+    pkg, kind, name = type_name.split("/")
+    return getattr(importlib.import_module(f"{pkg}.{kind}"), name)
+
+
+class Recorder:
+    """Subscriptions, bag writer and diagnostics of one recording, on an rclpy node."""
+
+    def __init__(self, node: Any, options: RecorderOptions) -> None:
+        self.node = node
+        self.options = options
+        self.stats = RecorderStats({t.name: TopicCounts() for t in options.topics})
+        self.writer = BagWriter(
+            options.output,
+            max_file_bytes=options.max_file_bytes,
+            max_file_duration_s=options.max_file_duration_s,
+            chunk_size=options.chunk_size,
+            flush_period_s=options.flush_period_s,
+        )
+        self.subscriptions = []
+        for spec in options.topics:
+            self.writer.add_topic(spec.name, spec.type, [to_yaml_dict(spec.qos)])
+            self.subscriptions.append(
+                node.create_subscription(
+                    _type_class(spec.type),
+                    spec.name,
+                    self._callback_for(spec.name),
+                    to_rclpy(spec.qos, depth=options.depth),
+                    raw=True,
+                )
+            )
+        # flush often enough that flush_period_s holds even when no message arrives
+        period = min(0.25, options.flush_period_s) if options.flush_period_s > 0 else 0.25
+        self._flush_timer = node.create_timer(period, self.writer.flush_if_due)
+        self._diag_pub = None
+        if options.diagnostics:
+            self._diag_pub = node.create_publisher(
+                _type_class(DIAGNOSTICS.type), DIAGNOSTICS.name, to_rclpy(DIAGNOSTICS.qos)
+            )
+            self._diag_timer = node.create_timer(1.0, self.publish_diagnostics)
+
+    def _callback_for(self, topic: str) -> Any:
+        counts = self.stats.topics[topic]
+        write = self.writer.write
+
+        def on_message(data: bytes, info: dict[str, Any]) -> None:
+            counts.received += 1
+            recv = info.get("received_timestamp") or time.time_ns()
+            sent = info.get("source_timestamp") or recv
+            try:
+                write(topic, data, recv, sent, info.get("publication_sequence_number") or 0)
+            except Exception as exc:  # keep recording the other topics; count and report
+                counts.errors += 1
+                self.node.get_logger().error(f"cannot write {topic}: {exc}")
+                return
+            counts.written += 1
+            counts.bytes += len(data)
+
+        return on_message
+
+    def publish_diagnostics(self) -> None:
+        """Publish the per-topic counts as one DiagnosticStatus."""
+        if self._diag_pub is None:
+            return
+        from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+
+        status = DiagnosticStatus()
+        status.name = f"{self.node.get_name()}: bag recorder"
+        status.hardware_id = str(self.options.output)
+        lost = sum(c.received - c.written for c in self.stats.topics.values())
+        status.level = DiagnosticStatus.OK if lost == 0 else DiagnosticStatus.ERROR
+        status.message = (
+            f"received {self.stats.received}, written {self.stats.written} "
+            f"to {self.writer.current_path}"
+        )
+        values = [
+            KeyValue(key="received", value=str(self.stats.received)),
+            KeyValue(key="written", value=str(self.stats.written)),
+            KeyValue(key="bytes", value=str(sum(c.bytes for c in self.stats.topics.values()))),
+            KeyValue(key="file", value=str(self.writer.current_path)),
+        ]
+        for name, c in self.stats.topics.items():
+            values.append(KeyValue(key=f"received {name}", value=str(c.received)))
+            values.append(KeyValue(key=f"written {name}", value=str(c.written)))
+        status.values = values
+        msg = DiagnosticArray()
+        msg.header.stamp = self.node.get_clock().now().to_msg()
+        msg.status = [status]
+        self._diag_pub.publish(msg)
+
+    def close(self) -> None:
+        """Finish the bag (summary, metadata.yaml)."""
+        self.writer.close()
+
+
+def build_parser(parser: argparse.ArgumentParser | None = None) -> argparse.ArgumentParser:
+    """Options of the recorder (also used by ``rwbr bag record``)."""
+    p = parser or argparse.ArgumentParser(prog="recorder", description=__doc__.split("\n")[0])
+    p.add_argument("-o", "--output", type=Path, default=None, help="bag directory (must not exist)")
+    p.add_argument(
+        "-t",
+        "--topics",
+        nargs="+",
+        default=None,
+        metavar="TOPIC",
+        help="topic names or glob patterns (default: every msg_defs topic)",
+    )
+    p.add_argument("--exclude", nargs="+", default=(), metavar="PATTERN", help="globs to skip")
+    p.add_argument(
+        "--max-bag-size", type=int, default=0, help="split files at this many bytes (0: never)"
+    )
+    p.add_argument(
+        "--max-bag-duration", type=float, default=0.0, help="split files after S seconds (0: never)"
+    )
+    p.add_argument("--chunk-size", type=int, default=DEFAULT_CHUNK_SIZE, help="MCAP chunk bytes")
+    p.add_argument(
+        "--flush-period",
+        type=float,
+        default=DEFAULT_FLUSH_PERIOD_S,
+        help="close the open chunk and flush every S seconds (0: only by size)",
+    )
+    p.add_argument("--depth", type=int, default=1000, help="subscription history depth")
+    p.add_argument("--no-diagnostics", action="store_true", help="do not publish /diagnostics")
+    return p
+
+
+def options_from_args(args: argparse.Namespace) -> RecorderOptions:
+    """RecorderOptions from parsed arguments."""
+    return RecorderOptions(
+        output=args.output or default_output(),
+        topics=select_topics(args.topics, args.exclude),
+        max_file_bytes=args.max_bag_size,
+        max_file_duration_s=args.max_bag_duration,
+        chunk_size=args.chunk_size,
+        flush_period_s=args.flush_period,
+        depth=args.depth,
+        diagnostics=not args.no_diagnostics,
+    )
+
+
+def run(options: RecorderOptions) -> int:
+    """Record until SIGINT/SIGTERM; returns the exit code."""
+    import rclpy
+    from rclpy.executors import SingleThreadedExecutor
+    from rclpy.signals import SignalHandlerOptions
+
+    stop = {"signal": 0}
+
+    def on_signal(signum: int, _frame: object) -> None:
+        stop["signal"] = signum
+
+    signal.signal(signal.SIGINT, on_signal)
+    signal.signal(signal.SIGTERM, on_signal)
+    rclpy.init(signal_handler_options=SignalHandlerOptions.NO)
+    node = rclpy.create_node(NODE_NAME)
+    recorder = Recorder(node, options)
+    executor = SingleThreadedExecutor()
+    executor.add_node(node)
+    log = node.get_logger()
+    log.info(
+        f"recording {len(options.topics)} topics to {options.output}: "
+        + ", ".join(t.name for t in options.topics)
+    )
+    try:
+        while not stop["signal"]:
+            executor.spin_once(timeout_sec=0.1)
+        # drain what DDS already delivered: until quiet for 0.2 s or drain_s is over
+        deadline = time.monotonic() + options.drain_s
+        last_count, quiet_since = recorder.stats.received, time.monotonic()
+        while time.monotonic() < deadline and time.monotonic() - quiet_since < 0.2:
+            executor.spin_once(timeout_sec=0.02)
+            if recorder.stats.received != last_count:
+                last_count, quiet_since = recorder.stats.received, time.monotonic()
+    finally:
+        recorder.close()
+        executor.shutdown(timeout_sec=1.0)
+        node.destroy_node()
+        rclpy.try_shutdown()
+    counts = ", ".join(f"{k}: {v.written}/{v.received}" for k, v in recorder.stats.topics.items())
+    print(
+        f"recorder: wrote {recorder.stats.written} of {recorder.stats.received} received "
+        f"messages to {options.output} ({counts})",
+        flush=True,
+    )
+    return 0 if recorder.stats.written == recorder.stats.received else 1
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Console-script entry point."""
+    args = build_parser().parse_args(list(sys.argv[1:] if argv is None else argv))
+    return run(options_from_args(args))
+
+
+if __name__ == "__main__":
+    sys.exit(main())

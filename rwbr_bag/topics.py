@@ -1,0 +1,41 @@
+"""Choose rwbr topics by name or glob pattern (pure data, no rclpy)."""
+
+from __future__ import annotations
+
+import fnmatch
+from collections.abc import Sequence
+
+from msg_defs import TOPICS, TopicSpec, topic_by_name
+
+_GLOB_CHARS = set("*?[")
+
+
+def select_topics(
+    patterns: Sequence[str] | None = None, exclude: Sequence[str] = ()
+) -> list[TopicSpec]:
+    """The msg_defs topics matching ``patterns`` (all if None/empty) minus ``exclude``.
+
+    A pattern without glob characters must name a known topic (KeyError otherwise); a glob that
+    matches nothing raises ValueError, so typos do not silently record nothing.
+    """
+    if not patterns:
+        chosen = list(TOPICS)
+    else:
+        chosen = []
+        for pat in patterns:
+            if _GLOB_CHARS & set(pat):
+                hits = [t for t in TOPICS if fnmatch.fnmatchcase(t.name, pat)]
+                if not hits:
+                    known = ", ".join(t.name for t in TOPICS)
+                    raise ValueError(f"pattern {pat!r} matches no rwbr topic; known: {known}")
+            else:
+                hits = [topic_by_name(pat)]
+            chosen += [t for t in hits if t not in chosen]
+    return [t for t in chosen if not any(fnmatch.fnmatchcase(t.name, p) for p in exclude)]
+
+
+def match_names(names: Sequence[str], patterns: Sequence[str] | None) -> list[str]:
+    """The names (any topic, e.g. from a bag) matching any of ``patterns`` (all if None/empty)."""
+    if not patterns:
+        return list(names)
+    return [n for n in names if any(fnmatch.fnmatchcase(n, p) for p in patterns)]
