@@ -54,11 +54,12 @@ def bag_files(bag: str | Path) -> list[Path]:
         return [bag]
     if not bag.is_dir():
         raise FileNotFoundError(f"no bag at {bag}")
+    listed: list[Path] = []
     if (bag / METADATA_FILE).is_file():
-        files = [bag / f.path for f in read_metadata(bag).files]
-        if files and all(f.is_file() for f in files):
-            return files
-    files = sorted(bag.glob("*.mcap"), key=_file_index)
+        listed = [bag / f.path for f in read_metadata(bag).files if (bag / f.path).is_file()]
+    # files not (yet) in metadata.yaml too, e.g. the one being written when a recorder was killed
+    extra = [p for p in sorted(bag.glob("*.mcap"), key=_file_index) if p not in listed]
+    files = listed + extra
     if not files:
         raise FileNotFoundError(f"no .mcap files in {bag}")
     return files

@@ -1,0 +1,132 @@
+"""Subcommands of the ``rwbr`` command: ``bag info|recover|record``, ``replay``, ``plot``.
+
+Registered by :func:`register`; heavy imports (rclpy, matplotlib) happen only when a command runs.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+
+def _info(args: argparse.Namespace) -> int:
+    from rwbr_bag.info import bag_info, format_info
+
+    print(format_info(bag_info(args.bag)))
+    return 0
+
+
+def _recover(args: argparse.Namespace) -> int:
+    from rwbr_bag.recover import recover_bag
+
+    report = recover_bag(args.bag, keep_original=args.keep_original)
+    print(report.summary())
+    return 0
+
+
+def _record(args: argparse.Namespace) -> int:
+    from rwbr_bag.recorder_node import options_from_args, run
+
+    return run(options_from_args(args))
+
+
+def _replay(args: argparse.Namespace) -> int:
+    if args.offline_learner:
+        from rwbr_bag.offline_learner import main_offline
+
+        return main_offline(args)
+    from rwbr_bag.replay import ReplayOptions, format_stats, run_replay
+
+    stats = run_replay(
+        ReplayOptions(
+            bag=args.bag,
+            rate=args.rate,
+            loop=args.loop,
+            topics=args.topics,
+            start_s=args.start,
+            end_s=args.end,
+            clock_hz=args.clock,
+            wait_subscribers_s=args.wait_for_subscribers,
+            delay_s=args.delay,
+        )
+    )
+    print(format_stats(stats))
+    return 0
+
+
+def _plot(args: argparse.Namespace) -> int:
+    from rwbr_bag.plot import plot_bags
+
+    written = plot_bags(args.bags, args.out)
+    for p in written:
+        print(p)
+    if not written:
+        print("no control or learner telemetry in the bag(s): nothing plotted", file=sys.stderr)
+        return 1
+    return 0
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
+    """Add ``bag``, ``replay`` and ``plot`` to the ``rwbr`` command."""
+    from rwbr_bag.recorder_node import build_parser
+
+    bag = subparsers.add_parser("bag", help="record, inspect and recover MCAP bags")
+    bag_sub = bag.add_subparsers(dest="bag_command", metavar="BAG_COMMAND")
+    bag.set_defaults(func=lambda _args: (bag.print_help(), 2)[1])
+
+    info = bag_sub.add_parser("info", help="topics, types, counts, rates, duration and size")
+    info.add_argument("bag", type=Path, help="bag directory or .mcap file")
+    info.set_defaults(func=_info)
+
+    recover = bag_sub.add_parser(
+        "recover", help="complete a bag left by a killed recorder (keeps all complete chunks)"
+    )
+    recover.add_argument("bag", type=Path, help="bag directory")
+    recover.add_argument(
+        "--keep-original", action="store_true", help="keep each rewritten file as .mcap.orig"
+    )
+    recover.set_defaults(func=_recover)
+
+    record = bag_sub.add_parser("record", help="run the recorder (same options as `recorder`)")
+    build_parser(record)
+    record.set_defaults(func=_record)
+
+    replay = subparsers.add_parser(
+        "replay", help="republish a bag with its recorded timing (like ros2 bag play)"
+    )
+    replay.add_argument("bag", type=Path, help="bag directory or .mcap file")
+    replay.add_argument("--rate", type=float, default=1.0, help="playback speed factor")
+    replay.add_argument("--loop", action="store_true", help="start again at the end")
+    replay.add_argument("--topics", nargs="+", default=None, help="names or glob patterns")
+    replay.add_argument("--start", type=float, default=None, help="start S seconds into the bag")
+    replay.add_argument("--end", type=float, default=None, help="stop S seconds into the bag")
+    replay.add_argument(
+        "--clock",
+        type=float,
+        nargs="?",
+        const=100.0,
+        default=0.0,
+        metavar="HZ",
+        help="publish /clock with the bag time at HZ (default 100 when given)",
+    )
+    replay.add_argument(
+        "--wait-for-subscribers",
+        type=float,
+        default=0.0,
+        metavar="S",
+        help="wait up to S seconds until every replayed topic has a subscriber",
+    )
+    replay.add_argument("--delay", type=float, default=0.0, help="sleep S seconds before playing")
+    replay.add_argument(
+        "--offline-learner",
+        action="store_true",
+        help="no ROS: feed the bag's controller telemetry to the learner core and compare its "
+        "corrections with the recorded /rwbr/learner/kappa",
+    )
+    replay.set_defaults(func=_replay)
+
+    plot = subparsers.add_parser("plot", help="Fig. 5-8 style PNGs from one or several bags")
+    plot.add_argument("bags", type=Path, nargs="+", help="bag directories (several: compare)")
+    plot.add_argument("--out", type=Path, required=True, help="output directory")
+    plot.set_defaults(func=_plot)

@@ -1,0 +1,213 @@
+"""``rwbr replay``: republish a bag's messages with their recorded timing, like ``ros2 bag play``.
+
+The recorded CDR bytes are published as they are (``Publisher.publish(bytes)``), no
+re-serialization. Message ``k`` goes out at ``t0 + (log_time_k - log_time_0) / rate``; waiting is a
+sleep followed by a short busy wait, so the spacing stays within a fraction of a millisecond of
+the recorded one on an idle host. Publishers use the QoS the bag recorded
+(``offered_qos_profiles``). ``--clock HZ`` publishes ``/clock`` with the bag time (the recorded
+``/clock`` is then not replayed).
+
+``--offline-learner`` does not use ROS at all: see :mod:`rwbr_bag.offline_learner`.
+"""
+
+from __future__ import annotations
+
+import importlib
+import signal
+import time
+from collections.abc import Iterator
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from msg_defs import CLOCK
+from msg_defs.qos import to_rclpy
+from rwbr_bag.reader import BagMessage, ChannelInfo, channels, iter_messages
+from rwbr_bag.topics import match_names
+
+BUSY_WAIT_S = 0.002
+
+
+@dataclass
+class ReplayOptions:
+    """Options of one replay."""
+
+    bag: Path
+    rate: float = 1.0
+    loop: bool = False
+    topics: list[str] | None = None  # names or glob patterns; None = all
+    start_s: float | None = None  # offset from the bag start
+    end_s: float | None = None
+    clock_hz: float = 0.0  # 0 = do not publish /clock
+    wait_subscribers_s: float = 0.0  # wait up to this long for every topic to have a subscriber
+    delay_s: float = 0.0
+
+
+@dataclass
+class ReplayStats:
+    """What a replay published."""
+
+    published: dict[str, int] = field(default_factory=dict)
+    clock_published: int = 0
+    loops: int = 0
+    lateness_s: list[float] = field(default_factory=list)  # actual minus planned send time
+
+    @property
+    def total(self) -> int:
+        return sum(self.published.values())
+
+
+def type_class(type_name: str) -> Any:
+    """The Python message class of ``pkg/msg/Type``."""
+    pkg, kind, name = type_name.split("/")
+    return getattr(importlib.import_module(f"{pkg}.{kind}"), name)
+
+
+def qos_from_dict(d: dict[str, Any] | None, fallback_topic: str) -> Any:
+    """An rclpy QoSProfile from an ``offered_qos_profiles`` entry (msg_defs QoS if absent)."""
+    from msg_defs import TOPICS, QosSpec
+
+    if d:
+        spec = QosSpec(
+            reliability=str(d.get("reliability", "reliable")),
+            durability=str(d.get("durability", "volatile")),
+            history=str(d.get("history", "keep_last")),
+            depth=int(d.get("depth", 10)) or 10,
+        )
+        if spec.reliability in ("reliable", "best_effort") and spec.durability in (
+            "volatile",
+            "transient_local",
+        ):
+            return to_rclpy(spec)
+    for t in TOPICS:
+        if t.name == fallback_topic:
+            return to_rclpy(t.qos)
+    return to_rclpy(QosSpec())
+
+
+def _sleep_until(target: float) -> None:
+    while True:
+        left = target - time.monotonic()
+        if left <= 0:
+            return
+        if left > BUSY_WAIT_S:
+            time.sleep(left - BUSY_WAIT_S)
+
+
+def _time_range(bag: Path, opts: ReplayOptions) -> tuple[int | None, int | None]:
+    if opts.start_s is None and opts.end_s is None:
+        return None, None
+    first = next(iter_messages(bag), None)
+    base = first.log_time_ns if first else 0
+    start = base + round(opts.start_s * 1e9) if opts.start_s is not None else None
+    end = base + round(opts.end_s * 1e9) if opts.end_s is not None else None
+    return start, end
+
+
+def selected_topics(chans: dict[str, ChannelInfo], opts: ReplayOptions) -> list[str]:
+    """Topics of the bag to replay."""
+    names = match_names(list(chans), opts.topics)
+    if opts.clock_hz > 0:
+        names = [n for n in names if n != CLOCK.name]
+    return names
+
+
+def run_replay(opts: ReplayOptions) -> ReplayStats:
+    """Replay until the end (or forever with ``loop``) or SIGINT/SIGTERM."""
+    import rclpy
+    from rclpy.duration import Duration
+    from rclpy.executors import SingleThreadedExecutor
+    from rclpy.signals import SignalHandlerOptions
+    from rosgraph_msgs.msg import Clock
+
+    from msg_defs.conversions import ns_to_time
+
+    stop = {"flag": False}
+
+    def on_signal(*_: object) -> None:
+        stop["flag"] = True
+
+    signal.signal(signal.SIGINT, on_signal)
+    signal.signal(signal.SIGTERM, on_signal)
+    bag = Path(opts.bag)
+    chans = channels(bag)
+    names = selected_topics(chans, opts)
+    start_ns, end_ns = _time_range(bag, opts)
+    stats = ReplayStats(published={n: 0 for n in names})
+
+    rclpy.init(signal_handler_options=SignalHandlerOptions.NO)
+    node = rclpy.create_node("rwbr_replay")
+    executor = SingleThreadedExecutor()
+    executor.add_node(node)
+    pubs = {
+        n: node.create_publisher(
+            type_class(chans[n].type),
+            n,
+            qos_from_dict(
+                chans[n].offered_qos_profiles[0] if chans[n].offered_qos_profiles else None, n
+            ),
+        )
+        for n in names
+    }
+    clock_pub = (
+        node.create_publisher(Clock, CLOCK.name, to_rclpy(CLOCK.qos)) if opts.clock_hz > 0 else None
+    )
+    log = node.get_logger()
+    try:
+        if opts.wait_subscribers_s > 0:
+            deadline = time.monotonic() + opts.wait_subscribers_s
+            while not stop["flag"] and time.monotonic() < deadline:
+                if all(p.get_subscription_count() > 0 for p in pubs.values()):
+                    break
+                executor.spin_once(timeout_sec=0.02)
+            waiting = [n for n, p in pubs.items() if p.get_subscription_count() == 0]
+            if waiting:
+                log.warning(f"no subscriber on {waiting} after {opts.wait_subscribers_s} s")
+        if opts.delay_s > 0:
+            time.sleep(opts.delay_s)
+        rate = opts.rate if opts.rate > 0 else 1.0
+        clock_period = 1.0 / opts.clock_hz if opts.clock_hz > 0 else 0.0
+        while not stop["flag"]:
+            msgs: Iterator[BagMessage] = iter_messages(bag, names, start_ns, end_ns)
+            t0: float | None = None
+            bag_t0 = 0
+            next_clock = 0.0
+            for m in msgs:
+                if stop["flag"]:
+                    break
+                if t0 is None:
+                    t0, bag_t0 = time.monotonic(), m.log_time_ns
+                    next_clock = t0
+                target = t0 + (m.log_time_ns - bag_t0) * 1e-9 / rate
+                while clock_pub is not None and next_clock <= target and not stop["flag"]:
+                    _sleep_until(next_clock)
+                    bag_now = bag_t0 + round((time.monotonic() - t0) * rate * 1e9)
+                    clock_pub.publish(Clock(clock=ns_to_time(bag_now)))
+                    stats.clock_published += 1
+                    next_clock += clock_period
+                _sleep_until(target)
+                pubs[m.topic].publish(m.data)
+                stats.lateness_s.append(time.monotonic() - target)
+                stats.published[m.topic] += 1
+            stats.loops += 1
+            if not opts.loop or t0 is None:
+                break
+        for p in pubs.values():
+            p.wait_for_all_acked(Duration(seconds=5.0))
+    finally:
+        executor.shutdown(timeout_sec=1.0)
+        node.destroy_node()
+        rclpy.try_shutdown()
+    return stats
+
+
+def format_stats(stats: ReplayStats) -> str:
+    """One summary line plus per-topic counts."""
+    late = sorted(stats.lateness_s)
+    p99 = late[min(len(late) - 1, int(0.99 * len(late)))] * 1e3 if late else 0.0
+    lines = [
+        f"replayed {stats.total} messages in {stats.loops} pass(es), send lateness p99 "
+        f"{p99:.3f} ms" + (f", {stats.clock_published} /clock" if stats.clock_published else "")
+    ]
+    lines += [f"  {name}: {n}" for name, n in stats.published.items()]
+    return "\n".join(lines)
