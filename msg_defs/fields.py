@@ -24,6 +24,7 @@ CONTROL_FIELDS: tuple[str, ...] = (
     "rejected_kappa",  # count of gain corrections refused so far
     "rejected_state",  # count of state samples refused so far
     "mode",  # controller mode index, see rwbr_control.modes
+    "V_c_effort",  # running sum of r u^2 dt (the effort part of eq. 11, exact as in the batch)
 )
 
 LEARNER_FIELDS: tuple[str, ...] = (
@@ -53,4 +54,5 @@ SIM_FIELDS: tuple[str, ...] = (
     "cmd_stale",
     "cmd_rejected",
     "V_c",  # ground-truth cost of eq. 11 needs u; the sim only knows tau, so this is NaN
+    "V_c_state",  # ground truth integral of X^T Q X (plant RK4 sub-steps, as in the batch)
 )

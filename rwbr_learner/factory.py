@@ -9,8 +9,10 @@ from rwbr_control.tsmc import KappaBounds, TsmcGains
 from rwbr_learner.base import Learner, NullLearner
 from rwbr_sim.params import NOMINAL_PARAMS, RwbrParams
 
-#: Learner update rules of rs-tsmc: ``adp`` (ours, default) or ``paper`` (eqs. 23-24 as printed).
-UPDATES: tuple[str, ...] = ("adp", "paper")
+#: Learner update rules: ``adp`` (ours, rs-tsmc default: policy iteration by replay), ``irl``
+#: (off-policy integral RL by batch least squares, as robust ADP [27]; r-tsmc) and ``paper``
+#: (eqs. 23-24 integrated as printed, errata fixed).
+UPDATES: tuple[str, ...] = ("adp", "irl", "paper")
 
 
 @dataclass(frozen=True)
@@ -20,12 +22,17 @@ class LearnerConfig:
     update: str = "adp"
     lambda1: float = 0.2  # critic gain of eq. 23 (paper update)
     lambda2: float = 0.1  # actor gain of eq. 24 (paper update)
-    explore_std: float = 0.4  # std of the exploration added to kappa while exploring
-    explore_until: float = 30.0  # s: exploration stops after this time (0: never explore)
-    horizon: float = 1.0  # s: cost horizon the critic evaluates (adp update)
-    discount: float = 0.96  # per learner tick (adp update)
-    window: float = 40.0  # s of data kept for the batch least squares (adp update)
-    refit_every: int = 5  # learner ticks between two policy evaluations (adp update)
+    explore_std: float = 0.3  # std of the exploration added to kappa (irl, paper updates)
+    explore_until: float = 20.0  # s: exploration stops after this time (0: never explore)
+    window: float = 10.0  # s of recorded data the policy evaluation uses (adp, irl)
+    refit_every: int = 25  # learner ticks between two policy iterations (adp, irl)
+    pi_iterations: int = 3  # policy-iteration sweeps per refit (irl)
+    warmup: float = 2.0  # s of data before the first policy iteration (adp, irl)
+    tail: float = 2.0  # s: adp replay continues past the data with d* held at its recent mean
+    env_tau: float = 0.2  # s: time constant of the |s| envelope the adp actor schedules on
+    switch_margin: float = 0.01  # adp: switch policy only if it is this much (relative) better
+    safety_x1: tuple[float, float] = (0.25, 0.45)  # rad: kappa floor rises to 0 over this |x1|
+    fall_angle: float = 1.0471975511965976  # rad: replayed |x1| past this costs infinity
     ridge: float = 1e-3  # Tikhonov regularisation of every least-squares fit
     max_weight_norm: float = 1e3  # weights are scaled back to this norm (boundedness)
     seed: int = 0
@@ -33,7 +40,7 @@ class LearnerConfig:
     def __post_init__(self) -> None:
         if self.update not in UPDATES:
             raise ValueError(f"learner update must be one of {UPDATES}, got {self.update!r}")
-        positive = ("lambda1", "lambda2", "horizon", "window", "ridge", "max_weight_norm")
+        positive = ("lambda1", "lambda2", "window", "ridge", "max_weight_norm", "env_tau")
         for name in positive:
             v = getattr(self, name)
             if not (math.isfinite(v) and v > 0):
@@ -42,10 +49,15 @@ class LearnerConfig:
             v = getattr(self, name)
             if not (math.isfinite(v) and v >= 0):
                 raise ValueError(f"learner {name} must be finite and >= 0, got {v!r}")
-        if not (0.0 < self.discount <= 1.0):
-            raise ValueError(f"learner discount must be in (0, 1], got {self.discount!r}")
-        if self.refit_every < 1:
-            raise ValueError(f"learner refit_every must be >= 1, got {self.refit_every!r}")
+        if self.refit_every < 1 or self.pi_iterations < 1:
+            raise ValueError("learner refit_every and pi_iterations must be >= 1")
+        for name in ("warmup", "tail", "env_tau", "switch_margin", "fall_angle"):
+            v = getattr(self, name)
+            if not (math.isfinite(v) and v >= 0):
+                raise ValueError(f"learner {name} must be finite and >= 0, got {v!r}")
+        lo, hi = self.safety_x1
+        if not (0.0 <= lo < hi):
+            raise ValueError(f"learner safety_x1 must be 0 <= lo < hi, got {self.safety_x1!r}")
 
 
 def make_learner(
@@ -65,12 +77,21 @@ def make_learner(
     bounds = bounds if bounds is not None else KappaBounds()
     if mode == "tsmc":
         return NullLearner()
+    if mode == "rs-tsmc" and cfg.update == "adp":
+        from rwbr_learner.rs_tsmc import ReplayPolicyIteration
+
+        return ReplayPolicyIteration(cfg, gains=gains, bounds=bounds, q_diag=q_diag, r=r,
+                                     dt=learner_dt)
     if mode in ("rs-tsmc", "r-tsmc"):
         from rwbr_learner.radp import RadpLearner
 
+        # R-TSMC [27]: robust ADP by off-policy least squares, cost on u_adp only, no
+        # constraint in its optimisation (what reaches the robot is still inside K).
+        update = cfg.update if mode == "rs-tsmc" else ("paper" if cfg.update == "paper" else "irl")
         return RadpLearner(
             cfg, gains=gains, bounds=bounds, q_diag=q_diag, r=r, dt=learner_dt,
-            cost_on_total=(mode == "rs-tsmc"), constrained=(mode == "rs-tsmc"), mode=mode,
+            update=update, cost_on_total=(mode == "rs-tsmc"), constrained=(mode == "rs-tsmc"),
+            mode=mode,
         )
     if mode == "s-tsmc":
         from rwbr_learner.s_tsmc import STsmcLearner

@@ -120,9 +120,11 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--manifest", type=Path, default=None)
     p.add_argument("--wait-subscribers", type=float, default=10.0, help="timeout, s")
     p.add_argument("--depth", type=int, default=None, help="publisher history depth override")
+    p.add_argument("--ack-timeout", type=float, default=5.0, help="wait for acks at the end, s")
     args = p.parse_args(argv)
 
     import rclpy
+    from rclpy.duration import Duration
     from rclpy.executors import SingleThreadedExecutor
 
     from msg_defs import topic_by_name
@@ -170,7 +172,7 @@ def main(argv: list[str] | None = None) -> int:
             time.sleep(delay)
     elapsed = time.monotonic() - t0
     for pub in pubs.values():
-        pub.wait_for_all_acked(rclpy.duration.Duration(seconds=5.0))
+        pub.wait_for_all_acked(Duration(seconds=args.ack_timeout))
     total = sum(len(v) for v in sent.values())
     if args.manifest:
         args.manifest.write_text(json.dumps({"elapsed_s": elapsed, "topics": sent}))

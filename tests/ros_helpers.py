@@ -240,6 +240,12 @@ class RosSession:
         self.processes.append(proc)
         return proc
 
+    def __enter__(self) -> RosSession:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
     def close(self) -> None:
         """Stop every process still running (SIGINT, then SIGKILL), close the probe."""
         for proc in self.processes:

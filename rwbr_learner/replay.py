@@ -1,0 +1,88 @@
+"""Data-driven policy evaluation by replay of the recorded lumped disturbance (our RS-TSMC critic).
+
+Eq. 4 writes the feedback-transformed plant as x1' = x2, x2' = u + d*, with d* lumping every
+uncertainty and disturbance. From the controller's sampled telemetry alone (x2 and the applied u,
+held over each control period) the learner reconstructs the sequence
+
+    d*_k = (x2_{k+1} - x2_k) / dt - u_k                                   (eq. 4, solved for d*)
+
+and evaluates V_c of eq. 11 for any candidate gain-correction policy by integrating eq. 4 driven
+by that recorded d* sequence, with the TSMC of eq. 5 in the loop and the learner's own hold and
+one-period delay. It never uses the plant model or its parameters: only eq. 4's structure (the
+nominal input gain 1 that the feedback transformation is designed to give) and data. Treating d*
+as exogenous ignores its small dependence on the policy (input-gain and gravity mismatch).
+
+Everything is vectorised over candidates: one call evaluates all of them on the same data, which
+makes the comparison of policies nearly free of disturbance noise (common random numbers).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from rwbr_control.tsmc import TsmcGains
+
+
+def odd_pow_v(x: np.ndarray, q: int, p: int) -> np.ndarray:
+    """Vectorised real odd root power sign(x) |x|^(q/p)."""
+    return np.sign(x) * np.abs(x) ** (q / p)
+
+
+def schedule_kappa(
+    env: np.ndarray, lo: np.ndarray, hi: np.ndarray, e0: np.ndarray, e1: np.ndarray
+) -> np.ndarray:
+    """kappa(e) = lo + (hi - lo) clip((e - e0) / (e1 - e0), 0, 1): the actor's family."""
+    w = np.clip((env - e0) / (e1 - e0), 0.0, 1.0)
+    return lo + (hi - lo) * w
+
+
+def replay_cost(
+    x1_0: float,
+    x2_0: float,
+    d_star: np.ndarray,
+    dt: float,
+    every: int,
+    gains: TsmcGains,
+    theta: np.ndarray,
+    env_alpha: float,
+    env_0: float,
+    q_diag: tuple[float, float],
+    r: float,
+    fall_angle: float,
+) -> np.ndarray:
+    """V_c of each candidate (rows of ``theta`` = [lo, hi, e0, e1]) replayed on ``d_star``.
+
+    The kappa of a candidate is recomputed every ``every`` control periods (the learner's rate)
+    from the replayed |s| envelope and applied from the next period on, as in the real loop. A
+    candidate whose replayed |x1| passes ``fall_angle`` costs infinity.
+    """
+    c = theta.shape[0]
+    lo, hi, e0, e1 = theta[:, 0], theta[:, 1], theta[:, 2], theta[:, 3]
+    x1 = np.full(c, float(x1_0))
+    x2 = np.full(c, float(x2_0))
+    env = np.full(c, float(env_0))
+    kap = np.zeros(c)
+    cost = np.zeros(c)
+    g = gains
+    r0 = g.q0 / g.p0
+    q1w, q2w = q_diag
+    fell = np.zeros(c, dtype=bool)
+    pending = None
+    for k in range(d_star.shape[0]):
+        if pending is not None:
+            kap = pending
+            pending = None
+        s = x2 + g.alpha0 * x1 + g.beta0 * odd_pow_v(x1, g.q0, g.p0)
+        dpow = r0 * np.maximum(np.abs(x1), g.x1_floor) ** (r0 - 1.0) * x2
+        z2 = odd_pow_v(s, g.q1, g.p1)
+        u = -(g.alpha0 * x2 + g.beta0 * dpow) - (g.alpha1 + kap) * s - (g.beta1 + kap) * z2
+        if k % every == 0:
+            env = (1.0 - env_alpha) * env + env_alpha * s * s
+            pending = schedule_kappa(np.sqrt(env), lo, hi, e0, e1)
+        x2n = x2 + dt * (u + d_star[k])
+        x1n = x1 + 0.5 * dt * (x2 + x2n)
+        cost += (q1w * x1 * x1 + q2w * x2 * x2 + r * u * u) * dt
+        x1, x2 = x1n, x2n
+        fell |= np.abs(x1) > fall_angle
+    cost[fell] = np.inf
+    return cost

@@ -1,0 +1,262 @@
+"""RS-TSMC learner (default ``adp`` update): constrained data-driven policy iteration.
+
+Why not eqs. 23-24 as printed: see docs/learner.md. In short, integrated at the learner's rate the
+printed gradient laws move the weights by ~1e-4 in 50 s; solved by least squares they converge to
+the clipped unconstrained optimum of a disturbance-free HJB, which falls in case 2. Our learner
+keeps the paper's structure -- an actor whose output is a gain correction kappa in K (eq. 9), a
+critic that evaluates the current policy from sampled data only (eq. 19's role), and policy
+iteration -- but changes what the critic and the actor are:
+
+* Critic: V_c of eq. 11 of any candidate policy, evaluated on the last ``window`` seconds of
+  recorded data by replaying the lumped disturbance d* of eq. 4 reconstructed from the samples
+  (``rwbr_learner.replay``). All candidates see the same recorded d*, so their comparison is
+  free of disturbance noise, and no exploration is needed. For reporting, the paper's critic
+  W_c^T phi(X) (eq. 20) is also fitted to the same data by the integral Bellman equation.
+* Actor: kappa = [k, k] with k = lo + (hi - lo) clip((e - e0) / (e1 - e0), 0, 1), a monotone
+  schedule on the envelope e of |s| (low gains while |s| is small, higher when it grows): the
+  state-dependent correction that the reproduction notes found to pay. theta = (lo, hi, e0, e1)
+  ranges over a grid inside K, so every output is in K by construction.
+* Improvement: every ``refit_every`` ticks the candidate with the lowest replayed V_c becomes the
+  policy if it beats the current one by ``switch_margin`` (hysteresis against dithering).
+* Safety floor: kappa_i >= f(|x1|), rising from kappa_min to 0 over ``safety_x1``: the gains are
+  never lowered while the robot is far from upright, a shrinking of K that keeps the finite-time
+  reaching of Assumption 2 where the reproduction found K alone does not (case 2's pulses).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections import deque
+
+import numpy as np
+
+from rwbr_control.tsmc import KappaBounds, TsmcGains
+from rwbr_learner.base import ControlSample, LearnerOutput
+from rwbr_learner.bases import critic_basis
+from rwbr_learner.factory import LearnerConfig
+from rwbr_learner.replay import replay_cost, schedule_kappa
+
+#: Breakpoints (e0, e1) of the actor's schedule on the |s| envelope.
+BREAKPOINTS: tuple[tuple[float, float], ...] = ((0.05, 0.3), (0.2, 0.8), (0.6, 1.6), (1.2, 2.5))
+LEVELS: int = 5  # kappa levels per gain across K
+
+
+def candidate_grid(bounds: KappaBounds) -> np.ndarray:
+    """Actor parameters theta = (lo, hi, e0, e1), lo <= hi, lo and hi on a grid inside K."""
+    kmin = max(bounds.k_min)
+    kmax = min(bounds.k_max)
+    levels = np.linspace(kmin, kmax, LEVELS)
+    rows = [
+        (lo, hi, e0, e1)
+        for lo in levels
+        for hi in levels
+        if hi >= lo
+        for (e0, e1) in BREAKPOINTS
+    ]
+    return np.array(rows, dtype=float)
+
+
+class ReplayPolicyIteration:
+    """The RS-TSMC learner core (update ``adp``): see the module docstring."""
+
+    mode = "rs-tsmc"
+
+    def __init__(
+        self,
+        cfg: LearnerConfig,
+        *,
+        gains: TsmcGains,
+        bounds: KappaBounds,
+        q_diag: tuple[float, float] = (1.0, 1.0),
+        r: float = 1.0,
+        dt: float = 0.04,
+    ) -> None:
+        self.cfg = cfg
+        self.gains = gains
+        self.bounds = bounds
+        self.q_diag = q_diag
+        self.r = r
+        self.dt = dt
+        self.grid = candidate_grid(bounds)
+        self.reset()
+
+    # --- Learner protocol -----------------------------------------------------------------
+
+    def reset(self) -> None:
+        self.samples: deque[tuple[float, float, float, float, float]] = deque()
+        self.env_hist: deque[tuple[float, float]] = deque()
+        self.theta = np.array([0.0, 0.0, 0.6, 1.6])  # plain TSMC until the first iteration
+        self.theta_index = -1
+        self.env = 0.0
+        self.iteration = 0
+        self.ticks = 0
+        self.samples_rejected = 0
+        self.last_cost = math.nan
+        self.improvement = 0.0
+        self.w_c = np.zeros(7)
+        self.residual = math.nan
+        self.t_first = math.nan
+        self.last_update_ms = 0.0
+
+    def observe(self, sample: ControlSample) -> bool:
+        if not sample.is_finite() or (self.samples and sample.t <= self.samples[-1][0]):
+            self.samples_rejected += 1
+            return False
+        if math.isnan(self.t_first):
+            self.t_first = sample.t
+        self.samples.append((sample.t, sample.x1, sample.x2, sample.s, sample.u))
+        horizon = self.cfg.window + 1.0
+        while self.samples and self.samples[0][0] < sample.t - horizon:
+            self.samples.popleft()
+        return True
+
+    def tick(self, t: float) -> LearnerOutput:
+        t0 = time.perf_counter()
+        self.ticks += 1
+        if self.samples:
+            _, x1, _, s, _ = self.samples[-1]
+            a = min(1.0, self.dt / self.cfg.env_tau)
+            self.env = (1.0 - a) * self.env + a * s * s
+            self.env_hist.append((self.samples[-1][0], self.env))
+            while self.env_hist and self.env_hist[0][0] < t - self.cfg.window - 1.0:
+                self.env_hist.popleft()
+        else:
+            x1 = 0.0
+        data_span = (self.samples[-1][0] - self.samples[0][0]) if self.samples else 0.0
+        if (
+            self.ticks % self.cfg.refit_every == 0
+            and data_span >= self.cfg.warmup
+            and len(self.samples) > 10
+        ):
+            self._iterate()
+        k = float(schedule_kappa(np.array(math.sqrt(self.env)), *self.theta))
+        floor = self._safety_floor(x1)
+        kappa = self.bounds.clamp((max(k, floor[0]), max(k, floor[1])))
+        self.last_update_ms = (time.perf_counter() - t0) * 1e3
+        return LearnerOutput(kappa, self._telemetry(t))
+
+    def state_dict(self) -> dict[str, list[float]]:
+        return {
+            "theta": self.theta.tolist(),
+            "w_c": self.w_c.tolist(),
+            "iteration": [float(self.iteration)],
+        }
+
+    def load_state_dict(self, state: dict[str, list[float]]) -> None:
+        theta = np.asarray(state["theta"], dtype=float)
+        if theta.shape != (4,) or not np.all(np.isfinite(theta)):
+            raise ValueError(f"rs-tsmc weights need a finite theta of 4 values, got {theta}")
+        if not (self.bounds.contains((theta[0], theta[0])) and self.bounds.contains(
+                (theta[1], theta[1]))):
+            raise ValueError(f"rs-tsmc theta {theta.tolist()} puts kappa outside K")
+        self.theta = theta
+        if "w_c" in state:
+            self.w_c = np.asarray(state["w_c"], dtype=float)
+        self.iteration = int(state.get("iteration", [0])[0])
+
+    # --- internals ------------------------------------------------------------------------
+
+    def _safety_floor(self, x1: float) -> tuple[float, float]:
+        lo_x, hi_x = self.cfg.safety_x1
+        w = min(1.0, max(0.0, (abs(x1) - lo_x) / (hi_x - lo_x)))
+        return (
+            self.bounds.k_min[0] + (min(0.0, self.bounds.k_max[0]) - self.bounds.k_min[0]) * w,
+            self.bounds.k_min[1] + (min(0.0, self.bounds.k_max[1]) - self.bounds.k_min[1]) * w,
+        )
+
+    def _window(self) -> np.ndarray:
+        data = np.array(self.samples)
+        t_end = data[-1, 0]
+        return data[data[:, 0] >= t_end - self.cfg.window]
+
+    def _iterate(self) -> None:
+        data = self._window()
+        t, x1, x2, s, u = data.T
+        dts = np.diff(t)
+        dt_c = float(np.median(dts))
+        if not (dt_c > 0.0) or np.any(dts > 3.0 * dt_c):  # a gap: the replay would be wrong
+            return
+        every = max(1, round(self.dt / dt_c))
+        d_star = np.diff(x2) / dts - u[:-1]  # eq. 4 solved for d* (u held over each period)
+        env0 = self._env_at(t[0])
+        alpha = min(1.0, self.dt / self.cfg.env_tau)
+        # Tail: d* held at its recent mean for ``tail`` seconds past the data, so that a policy
+        # cannot look cheap by leaving the robot tilted at the window's end (truncation bias).
+        n_tail = round(self.cfg.tail / dt_c)
+        recent = float(np.mean(d_star[-max(1, round(0.2 / dt_c)) :]))
+        d_star = np.concatenate((d_star, np.full(n_tail, recent)))
+        cand = np.vstack((self.grid, self.theta[None, :]))
+        all_costs = replay_cost(
+            x1[0], x2[0], d_star, dt_c, every, self.gains, cand, alpha, env0, self.q_diag,
+            self.r, self.cfg.fall_angle,
+        )
+        costs, current = all_costs[:-1], all_costs[-1]
+        cand = self.grid
+        # Robustness prior for ties (a window without large |s| says nothing about hi): prefer
+        # the candidate whose gains rise more when |s| grows.
+        score = costs * (1.0 + 1e-3 * (self.bounds.k_max[0] - cand[:, 1]))
+        best = int(np.argmin(score))
+        if np.isfinite(costs[best]) and (
+            not np.isfinite(current) or costs[best] < current * (1.0 - self.cfg.switch_margin)
+        ):
+            self.improvement = float(1.0 - costs[best] / current) if np.isfinite(current) else 1.0
+            self.theta = cand[best].copy()
+            self.theta_index = best
+            self.last_cost = float(costs[best])
+        else:
+            self.improvement = 0.0
+            self.last_cost = float(current)
+        self.iteration += 1
+        self._fit_critic(t, x1, x2, u)
+
+    def _env_at(self, t0: float) -> float:
+        best = 0.0
+        for tt, e in self.env_hist:
+            if tt > t0:
+                break
+            best = e
+        return best
+
+    def _fit_critic(self, t: np.ndarray, x1: np.ndarray, x2: np.ndarray, u: np.ndarray) -> None:
+        """Eq. 19's evaluation step for the paper's critic basis (eq. 20), by least squares on
+        intervals of one learner period, with an average-cost offset rho (d* never dies out)."""
+        every = max(1, round(self.dt / float(np.median(np.diff(t)))))
+        idx = np.arange(0, len(t) - every, every)
+        if len(idx) < 10:
+            return
+        q1, q2 = self.q_diag
+        c = (q1 * x1 * x1 + q2 * x2 * x2 + self.r * u * u)[:-1] * np.diff(t)
+        csum = np.concatenate(([0.0], np.cumsum(c)))
+        rows, rhs = [], []
+        for i in idx:
+            j = i + every
+            dphi = critic_basis(x1[j], x2[j]) - critic_basis(x1[i], x2[i])
+            rows.append(np.concatenate((dphi, [t[j] - t[i]])))
+            rhs.append(-(csum[j] - csum[i]))
+        A, b = np.array(rows), np.array(rhs)
+        reg = self.cfg.ridge * np.eye(A.shape[1])
+        w = np.linalg.solve(A.T @ A + reg, A.T @ b)
+        norm = float(np.linalg.norm(w[:6]))
+        if norm > self.cfg.max_weight_norm:
+            w[:6] *= self.cfg.max_weight_norm / norm
+        self.w_c = w
+        self.residual = float(np.sqrt(np.mean((A @ w - b) ** 2)))
+
+    def _telemetry(self, t: float) -> dict[str, float]:
+        return {
+            "t": t,
+            "Wc_norm": float(np.linalg.norm(self.w_c[:6])),
+            "Wa_norm": float(np.linalg.norm(self.theta)),
+            "residual": self.residual,
+            "update_time_ms": self.last_update_ms,
+            "iteration": float(self.iteration),
+            "exploring": 0.0,
+            "samples_rejected": float(self.samples_rejected),
+            "theta_lo": float(self.theta[0]),
+            "theta_hi": float(self.theta[1]),
+            "theta_e0": float(self.theta[2]),
+            "theta_e1": float(self.theta[3]),
+            "replay_cost": self.last_cost,
+            "improvement": self.improvement,
+        }

@@ -1,0 +1,106 @@
+"""rclpy plumbing shared by every rwbr node: start-up, executor loop, diagnostics, clean stop.
+
+Nodes stay thin adapters: each builds its core objects from :mod:`rwbr_tools.ros_params` and
+converts messages with :mod:`msg_defs.conversions`.
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+from collections.abc import Callable, Sequence
+from typing import Any
+
+from msg_defs import DIAGNOSTICS
+from msg_defs.qos import to_rclpy
+from rwbr_tools.ros_params import NodeSchema
+
+
+def help_text(schema: NodeSchema, doc: str) -> str:
+    """``--help`` text: the module docstring and every parameter with its default."""
+    lines = [doc.strip(), "", f"usage: {schema.node} [--ros-args -p NAME:=VALUE ... "
+             "--params-file FILE.yaml]", "", "parameters (default):"]
+    for key, v in schema.defaults().items():
+        lines.append(f"  {key} = {v!r}")
+    return "\n".join(lines) + "\n"
+
+
+def make_executor(kind: str, context: Any = None) -> Any:
+    """An EventsExecutor (``events``) or a SingleThreadedExecutor (``single``)."""
+    if kind == "events":
+        from rclpy.experimental import EventsExecutor
+
+        return EventsExecutor(context=context)
+    from rclpy.executors import SingleThreadedExecutor
+
+    return SingleThreadedExecutor(context=context)
+
+
+def steady_clock() -> Any:
+    """A steady (monotonic) rclpy clock, for timers that must not follow sim time."""
+    from rclpy.clock import Clock, ClockType
+
+    return Clock(clock_type=ClockType.STEADY_TIME)
+
+
+def create_diagnostics(node: Any, period_s: float, collect: Callable[[], list[Any]]) -> Any:
+    """Publish ``collect()`` (a list of DiagnosticStatus) on /diagnostics every ``period_s``
+    of wall time; the stamp is the node clock (sim time when use_sim_time)."""
+    from diagnostic_msgs.msg import DiagnosticArray
+
+    from msg_defs.diagnostics import diagnostic_array_msg
+
+    pub = node.create_publisher(DiagnosticArray, DIAGNOSTICS.name, to_rclpy(DIAGNOSTICS.qos))
+
+    def tick() -> None:
+        stamp = node.get_clock().now().nanoseconds
+        pub.publish(diagnostic_array_msg(stamp, collect()))
+
+    return node.create_timer(period_s, tick, clock=steady_clock())
+
+
+def run_node(
+    factory: Callable[[], Any], schema: NodeSchema, doc: str, argv: Sequence[str] | None = None
+) -> int:
+    """``main()`` of a node: ``--help``, rclpy.init (``--ros-args`` incl. ``--params-file``),
+    the spin loop (``while rclpy.ok(): spin_once``), ``node.shutdown()`` and a clean exit.
+
+    ``factory()`` builds the node after rclpy.init; a ValueError from it (a bad parameter) is
+    reported and gives exit code 2.
+    """
+    args = list(sys.argv if argv is None else argv)
+    user = args[1 : args.index("--ros-args")] if "--ros-args" in args else args[1:]
+    if "-h" in user or "--help" in user:
+        sys.stdout.write(help_text(schema, doc))
+        return 0
+    import rclpy
+    from rclpy.executors import ExternalShutdownException
+
+    rclpy.init(args=args)
+    node = None
+    try:
+        try:
+            node = factory()
+        except ValueError as exc:
+            print(f"{schema.node}: invalid parameters: {exc}", file=sys.stderr)
+            return 2
+        executor = make_executor(node.params.config["executor"])
+        executor.add_node(node)
+        try:
+            while rclpy.ok():
+                executor.spin_once(timeout_sec=0.1)
+        except (KeyboardInterrupt, ExternalShutdownException):
+            pass
+        return 0
+    finally:
+        if node is not None:
+            try:
+                node.shutdown()
+            finally:
+                node.destroy_node()
+        rclpy.try_shutdown()
+
+
+def monotonic() -> float:
+    """Monotonic wall seconds (loop timing is always measured in wall time)."""
+    return time.monotonic()
