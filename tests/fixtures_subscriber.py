@@ -1,9 +1,9 @@
 """Test subscriber: records what arrives on given topics (raw bytes) with DDS timestamps.
 
 Run as a script. Subscribes with ``raw=True`` to ``--topics`` (QoS from msg_defs, depth 1000),
-and writes JSON ``{topic: [[received_ns, source_ns, sha1_hex], ...]}`` to ``--out`` when every
-``--expect`` count is reached, when nothing new arrived for ``--idle`` seconds after the first
-message, after ``--timeout``, or on SIGINT.
+and writes JSON ``{topic: [[received_ns, source_ns, sha1_hex, size, head_hex], ...]}`` to
+``--out`` when every ``--expect`` count is reached, when nothing new arrived for ``--idle``
+seconds after the first message, after ``--timeout``, or on SIGINT.
 """
 
 from __future__ import annotations
@@ -56,6 +56,8 @@ def main(argv: list[str] | None = None) -> int:
                     info.get("received_timestamp") or time.time_ns(),
                     info.get("source_timestamp") or 0,
                     hashlib.sha1(data).hexdigest(),
+                    len(data),
+                    data[:16].hex(),
                 ]
             )
             last["t"] = time.monotonic()

@@ -214,10 +214,14 @@ def _replay_once(recorded: Any, tmp: Path) -> tuple[float, dict[str, list[list[A
     assert sub.wait(timeout=60) == 0, sub.output()
     got: dict[str, list[list[Any]]] = json.loads(out.read_text())
 
-    # same bytes, same order, per topic
+    # same bytes, same order, per topic (DDS may pad a payload with zeros to a multiple of 4)
     for t in topics:
-        want = [hashlib.sha1(m.data).hexdigest() for m in msgs if m.topic == t]
-        assert [g[2] for g in got[t]] == want, t
+        want = [m.data for m in msgs if m.topic == t]
+        assert len(got[t]) == len(want), t
+        for i, (g, data) in enumerate(zip(got[t], want, strict=True)):
+            padded = data + b"\0" * (-len(data) % 4)
+            ok = {hashlib.sha1(data).hexdigest(), hashlib.sha1(padded).hexdigest()}
+            assert g[2] in ok, f"{t} message {i}: {g[3]} bytes received, {len(data)} recorded"
     # spacing: receive-time gaps at the subscriber vs log-time gaps in the bag
     index = dict.fromkeys(topics, 0)
     recv = []

@@ -1,0 +1,241 @@
+"""``tsmc_controller``: the TSMC of eq. 5 with gain corrections (rwbr_control.tsmc core).
+
+Control instants are locked to the sensor: the first IMU sample starts a grid of period
+1/control_hz (50 Hz) and the IMU sample that reaches the next grid instant triggers the control
+step at once (like a board whose loop runs on the IMU's data-ready interrupt). This keeps the
+sensor-to-command latency to the transport delay and, on sim time, makes the node reproduce the
+batch episode exactly. A watchdog timer on the node clock (sim time when use_sim_time) checks the
+state's freshness every period.
+
+Each control step applies the freshest valid gain correction kappa; a correction that is expired
+(older than its horizon z at the sample's stamp), non-finite, malformed, outside K, out of order,
+or any correction in mode ``tsmc``, is never applied: plain TSMC (kappa = 0) is used and the event
+is counted. The command is stamped with the stamp of the IMU sample used.
+
+Stale state (no IMU sample newer than ``state_timeout``): the node publishes *no* command and
+counts it. Zero torque is not a safe balancing command either, but the plant (or the hardware
+bridge) already drops to zero torque when commands stop; publishing nothing keeps that decision
+in one place and never sends a command computed from an old state.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+from collections import Counter
+from collections.abc import Sequence
+from typing import Any
+
+from geometry_msgs.msg import Vector3Stamped
+from rclpy.node import Node
+from sensor_msgs.msg import Imu, JointState
+
+from msg_defs import CONTROL_TELEMETRY, GAIN_CORRECTION, IMU, WHEEL_EFFORT_CMD
+from msg_defs.conversions import (
+    GainCorrection,
+    RejectedMessage,
+    RollSample,
+    effort_cmd_msg,
+    kappa_from_msg,
+    named_vector_msg,
+    roll_from_imu,
+)
+from msg_defs.diagnostics import OK, WARN, status_msg
+from msg_defs.fields import CONTROL_FIELDS
+from msg_defs.qos import to_rclpy
+from rwbr_control.modes import mode_index, uses_learner
+from rwbr_control.tsmc import Tsmc
+from rwbr_tools.loop_stats import LoopStats
+from rwbr_tools.ros_node import create_diagnostics, monotonic, run_node
+from rwbr_tools.ros_params import CONTROLLER_SCHEMA, BoundParams
+
+FROZEN = ("control_hz", "executor", "diagnostics_hz")
+
+
+class ControllerNode(Node):
+    """Thin adapter around :class:`Tsmc`."""
+
+    def __init__(self, node_name: str = "tsmc_controller", **kwargs: Any) -> None:
+        super().__init__(node_name, **kwargs)
+        self.params = BoundParams(self, CONTROLLER_SCHEMA, self._on_params, frozen=FROZEN)
+        cfg = self.params.config
+        self.ctrl = Tsmc(cfg["gains"], cfg["nominal"], cfg["bounds"])
+        self.period_ns = round(1e9 / cfg["control_hz"])
+        self.period_s = self.period_ns * 1e-9
+        self.tol_ns = self.period_ns // 4
+        self.sim_time = bool(self.get_parameter("use_sim_time").value)
+        self.next_ns: int | None = None
+        self.t0_ns: int | None = None
+        self.latest: RollSample | None = None
+        self.kappa: GainCorrection | None = None
+        self._kappa_expired_counted = False
+        self.last_tick_stamp = -1
+        self._last_out: tuple[JointState, JointState] | None = None
+        self.counts: Counter[str] = Counter()
+        self.v_c = 0.0
+        self.v_eff = 0.0
+        self.ticks = 0
+        self.valid_ticks = 0
+        self.stats = LoopStats(self.period_s)
+        self.pub_cmd = self.create_publisher(
+            JointState, WHEEL_EFFORT_CMD.name, to_rclpy(WHEEL_EFFORT_CMD.qos)
+        )
+        self.pub_tel = self.create_publisher(
+            JointState, CONTROL_TELEMETRY.name, to_rclpy(CONTROL_TELEMETRY.qos)
+        )
+        self.create_subscription(Imu, IMU.name, self._on_imu, to_rclpy(IMU.qos))
+        self.create_subscription(
+            Vector3Stamped, GAIN_CORRECTION.name, self._on_kappa, to_rclpy(GAIN_CORRECTION.qos)
+        )
+        self.watchdog = self.create_timer(self.period_s, self._watchdog)
+        create_diagnostics(self, 1.0 / cfg["diagnostics_hz"], self._diagnostics)
+
+    # --- parameters ---------------------------------------------------------------------------
+
+    def _on_params(self, cfg: dict[str, Any], changed: set[str]) -> None:
+        if changed & {k for k in self.params.values if k.split(".")[0] in ("gains", "bounds",
+                                                                           "nominal")}:
+            clamped = self.ctrl.kappa_clamped
+            self.ctrl = Tsmc(cfg["gains"], cfg["nominal"], cfg["bounds"])
+            self.ctrl.kappa_clamped = clamped
+        if "mode" in changed:
+            self.get_logger().info(f"mode -> {cfg['mode']}")
+
+    # --- inputs ---------------------------------------------------------------------------------
+
+    def _reject(self, what: str, reason: str) -> None:
+        self.counts[f"{what}_rejected"] += 1
+        self.counts[f"{what}_rejected_{reason}"] += 1
+
+    def _on_kappa(self, msg: Vector3Stamped) -> None:
+        b = self.ctrl.bounds
+        try:
+            k = kappa_from_msg(msg, b.k_min, b.k_max)
+        except RejectedMessage as exc:
+            self._reject("kappa", exc.reason)
+            return
+        if self.kappa is not None and k.stamp_ns < self.kappa.stamp_ns:
+            self._reject("kappa", "out_of_order")
+            return
+        self.counts["kappa_received"] += 1
+        self.kappa = k
+        self._kappa_expired_counted = False
+
+    def _on_imu(self, msg: Imu) -> None:
+        rx = monotonic()
+        try:
+            sample = roll_from_imu(msg, max_abs_phi=self.params.config["max_abs_phi"])
+        except RejectedMessage as exc:
+            self._reject("state", exc.reason)
+            return
+        stamp = sample.stamp_ns
+        if stamp == self.last_tick_stamp and self._last_out is not None:
+            # the sensor re-sent the sample of the last step (lockstep wait): re-send the result
+            self.counts["state_duplicate"] += 1
+            self.pub_cmd.publish(self._last_out[0])
+            self.pub_tel.publish(self._last_out[1])
+            return
+        if self.latest is not None and stamp <= self.latest.stamp_ns:
+            self._reject("state", "out_of_order")
+            return
+        self.latest = sample
+        if self.next_ns is None:
+            self.next_ns = stamp
+            self.t0_ns = stamp
+        if stamp >= self.next_ns - self.tol_ns:
+            self._step(sample, rx)
+
+    def kappa_at(self, stamp_ns: int) -> tuple[tuple[float, float], bool]:
+        """The correction to apply for a sample stamped ``stamp_ns`` and whether it is valid."""
+        k = self.kappa
+        if not uses_learner(self.params.config["mode"]) or k is None:
+            return (0.0, 0.0), False
+        if k.expired(stamp_ns):
+            if not self._kappa_expired_counted:
+                self._kappa_expired_counted = True
+                self._reject("kappa", "expired")
+            return (0.0, 0.0), False
+        kappa = (k.d_alpha1, k.d_beta1)
+        if not self.ctrl.bounds.contains(kappa):  # K changed since it arrived
+            self._reject("kappa", "out_of_range")
+            self.kappa = None
+            return (0.0, 0.0), False
+        return kappa, True
+
+    # --- control step -------------------------------------------------------------------------
+
+    def _step(self, sample: RollSample, rx: float) -> None:
+        assert self.next_ns is not None and self.t0_ns is not None
+        stamp = sample.stamp_ns
+        self.next_ns += self.period_ns
+        if stamp - self.next_ns > self.period_ns:  # a gap in the samples: restart the grid
+            self.next_ns = stamp + self.period_ns
+            self.stats.restart()
+        cfg = self.params.config
+        kappa, valid = self.kappa_at(stamp)
+        out = self.ctrl.compute(sample.phi, sample.phi_dot, kappa)
+        q1, q2 = cfg["q_diag"]
+        eff = cfg["r"] * out.u * out.u * self.period_s
+        self.v_c += (q1 * out.x1 * out.x1 + q2 * out.x2 * out.x2) * self.period_s + eff
+        self.v_eff += eff
+        self.ticks += 1
+        self.valid_ticks += valid
+        rej_k = self.counts["kappa_rejected"]
+        values = {
+            "t": (stamp - self.t0_ns) * 1e-9, "x1": out.x1, "x2": out.x2, "s": out.s,
+            "zeta1": out.zeta1, "zeta2": out.zeta2, "u_tsmc": out.u_tsmc, "u_adp": out.u_adp,
+            "u": out.u, "tau": out.tau, "d_alpha1": out.kappa[0], "d_beta1": out.kappa[1],
+            "kappa_valid": float(valid), "V_c": self.v_c, "rejected_kappa": float(rej_k),
+            "rejected_state": float(self.counts["state_rejected"]),
+            "mode": float(mode_index(cfg["mode"])), "V_c_effort": self.v_eff,
+        }
+        cmd = effort_cmd_msg(stamp, out.tau)
+        tel = named_vector_msg(stamp, CONTROL_FIELDS, values)
+        self.pub_cmd.publish(cmd)
+        done = monotonic()
+        self.pub_tel.publish(tel)
+        self._last_out = (cmd, tel)
+        self.last_tick_stamp = stamp
+        self.stats.compute(done - rx)
+        if self.sim_time:
+            self.stats.latency(done - rx)  # receipt to command (stamps are sim time)
+        else:
+            self.stats.tick(rx)
+            self.stats.latency((self.get_clock().now().nanoseconds - stamp) * 1e-9)
+
+    def _watchdog(self) -> None:
+        now = self.get_clock().now().nanoseconds
+        latest = self.latest
+        if latest is None or (now - latest.stamp_ns) * 1e-9 > self.params.config["state_timeout"]:
+            if latest is not None or now > 0:
+                self.counts["state_stale"] += 1
+
+    # --- diagnostics ----------------------------------------------------------------------------
+
+    def _diagnostics(self) -> list[Any]:
+        values: dict[str, object] = {
+            "mode": self.params.config["mode"], "ticks": self.ticks, "V_c": self.v_c,
+            "kappa_valid_fraction": self.valid_ticks / self.ticks if self.ticks else math.nan,
+            "kappa_clamped": self.ctrl.kappa_clamped, "sim_time": self.sim_time,
+        }
+        values.update(self.stats.summary())
+        values["ticks"] = self.ticks
+        values.update(sorted(self.counts.items()))
+        stale = self.latest is None or (
+            (self.get_clock().now().nanoseconds - self.latest.stamp_ns) * 1e-9
+            > self.params.config["state_timeout"]
+        )
+        level, text = (WARN, "state stale: not commanding") if stale else (OK, "running")
+        return [status_msg("tsmc_controller: loop", level, text, values)]
+
+    def shutdown(self) -> None:
+        """Nothing to save."""
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of ``tsmc_controller``."""
+    return run_node(ControllerNode, CONTROLLER_SCHEMA, __doc__ or "", argv)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

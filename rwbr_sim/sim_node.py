@@ -1,0 +1,312 @@
+"""``plant_sim``: the RWBR plant of eq. 1 (rwbr_sim.plant core) as a ROS 2 node.
+
+Publishes the roll state as sensor_msgs/Imu and the wheel as sensor_msgs/JointState at
+``rate_hz`` (200 Hz), the ground-truth sim telemetry at ``telemetry_hz`` (50 Hz) and loop health
+on /diagnostics. Applies the latest valid wheel torque command, held between commands; a command
+older than ``cmd_timeout`` is stale and the wheel gets zero torque. A fall (|phi| > fall_angle)
+freezes the plant and is reported (``fell`` in the telemetry, ERROR in diagnostics).
+
+Real time (default): a steady wall timer steps the plant by 1/rate_hz; stamps are ROS time.
+
+Sim time (``publish_clock:=true``): the sim publishes /clock and stamps with sim time, advancing
+``speed`` times faster than real time (0: as fast as possible). With ``lockstep_period`` > 0 it
+waits at every control instant for the command stamped with that instant (and with
+``lockstep_learner_period`` > 0 at every learner instant for the gain correction of that
+instant), so the graph reproduces the batch episode exactly and keeps doing so under load; a
+missing command or correction is waited for at most ``lockstep_timeout`` /
+``kappa_wait_timeout`` wall seconds (then the sim advances, counting it). While waiting, the
+state is re-published every 20 ms so that a message lost before discovery is not fatal.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+from collections import Counter
+from collections.abc import Sequence
+from typing import Any
+
+from rclpy.node import Node
+from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import Imu, JointState
+from geometry_msgs.msg import Vector3Stamped
+
+from msg_defs import CLOCK, GAIN_CORRECTION, IMU, SIM_TELEMETRY, WHEEL_EFFORT_CMD, WHEEL_STATE
+from msg_defs.conversions import (
+    RejectedMessage,
+    effort_from_msg,
+    imu_msg,
+    named_vector_msg,
+    ns_to_time,
+    time_to_ns,
+    wheel_state_msg,
+)
+from msg_defs.diagnostics import ERROR, OK, WARN, status_msg
+from msg_defs.fields import SIM_FIELDS
+from msg_defs.qos import to_rclpy
+from rwbr_sim.plant import PlantState, RwbrPlant
+from rwbr_tools.loop_stats import LoopStats
+from rwbr_tools.ros_node import create_diagnostics, monotonic, run_node, steady_clock
+from rwbr_tools.ros_params import SIM_SCHEMA, BoundParams
+
+RESEND_S = 0.02
+#: Settings that define the time base; they are read at start only.
+FROZEN = (
+    "rate_hz", "telemetry_hz", "publish_clock", "speed", "lockstep_period",
+    "lockstep_learner_period", "phi0", "phi_dot0", "max_step", "q_diag", "executor",
+    "diagnostics_hz",
+)
+
+
+class SimNode(Node):
+    """Thin adapter around :class:`RwbrPlant`."""
+
+    def __init__(self) -> None:
+        super().__init__("plant_sim")
+        self.params = BoundParams(self, SIM_SCHEMA, self._on_params, frozen=FROZEN)
+        cfg = self.params.config
+        self.step_ns = round(1e9 / cfg["rate_hz"])
+        self.dt = self.step_ns * 1e-9
+        self.plant = RwbrPlant(
+            cfg["plant"], cfg["disturbance"], PlantState(cfg["phi0"], cfg["phi_dot0"]),
+            cfg["limits"], cfg["max_step"], cfg["fall_angle"], cfg["q_diag"],
+        )
+        self.sim_time = bool(cfg["publish_clock"])
+        self.k = 0
+        self.decim = max(1, round(cfg["rate_hz"] / cfg["telemetry_hz"]))
+        self.ctrl_ns = round(cfg["lockstep_period"] * 1e9) if self.sim_time else 0
+        self.learn_ns = round(cfg["lockstep_learner_period"] * 1e9) if self.sim_time else 0
+        self.v_state = 0.0
+        self.tau_cmd = 0.0
+        self.tau_applied = 0.0
+        self.cmd_stamp = -1
+        self.cmd_rx: float | None = None  # receipt time in the sim's time base (s)
+        self.kappa_stamp = -1
+        self.learner_present = self.learn_ns > 0
+        self.counts: Counter[str] = Counter()
+        self.fell_at: float | None = None
+        self.finished = False
+        self.stats = LoopStats(self.dt if not self.sim_time else self.dt / max(cfg["speed"], 1e-9))
+        self._sent: dict[int, float] = {}  # state stamp -> wall time it was published
+        self._block_t: int | None = None
+        self._block_since = 0.0
+        self._last_resend = 0.0
+        self._wall0 = monotonic()
+        self._stamp_ns = 0
+
+        qos = to_rclpy(IMU.qos)
+        self.pub_imu = self.create_publisher(Imu, IMU.name, qos)
+        self.pub_wheel = self.create_publisher(JointState, WHEEL_STATE.name, to_rclpy(WHEEL_STATE.qos))
+        self.pub_tel = self.create_publisher(
+            JointState, SIM_TELEMETRY.name, to_rclpy(SIM_TELEMETRY.qos)
+        )
+        self.pub_clock = (
+            self.create_publisher(Clock, CLOCK.name, to_rclpy(CLOCK.qos)) if self.sim_time else None
+        )
+        self.create_subscription(
+            JointState, WHEEL_EFFORT_CMD.name, self._on_cmd, to_rclpy(WHEEL_EFFORT_CMD.qos)
+        )
+        if self.learn_ns > 0:
+            self.create_subscription(
+                Vector3Stamped, GAIN_CORRECTION.name, self._on_kappa,
+                to_rclpy(GAIN_CORRECTION.qos),
+            )
+        create_diagnostics(self, 1.0 / cfg["diagnostics_hz"], self._diagnostics)
+        if self.sim_time:
+            speed = cfg["speed"]
+            period = self.dt / speed if speed > 0 else 0.001
+            self.timer = self.create_timer(min(period, 0.005), self._pump, clock=steady_clock())
+            self._publish_state()
+        else:
+            self.timer = self.create_timer(self.dt, self._rt_tick, clock=steady_clock())
+
+    # --- parameters ---------------------------------------------------------------------------
+
+    def _on_params(self, cfg: dict[str, Any], changed: set[str]) -> None:
+        self.plant.params = cfg["plant"]
+        self.plant.disturbance = cfg["disturbance"]
+        self.plant.limits = cfg["limits"]
+        self.plant.fall_angle = cfg["fall_angle"]
+
+    # --- time base ------------------------------------------------------------------------------
+
+    def _now_s(self) -> float:
+        """Current time in the sim's time base: plant time on sim time, wall time otherwise."""
+        return self.k * self.dt if self.sim_time else monotonic()
+
+    # --- commands -------------------------------------------------------------------------------
+
+    def _on_cmd(self, msg: JointState) -> None:
+        cfg = self.params.config
+        try:
+            cmd = effort_from_msg(msg, cfg["max_abs_tau"])
+        except RejectedMessage as exc:
+            self.counts[f"cmd_rejected_{exc.reason}"] += 1
+            self.counts["cmd_rejected"] += 1
+            return
+        if cmd.stamp_ns < self.cmd_stamp:
+            self.counts["cmd_rejected_out_of_order"] += 1
+            self.counts["cmd_rejected"] += 1
+            return
+        if cmd.stamp_ns == self.cmd_stamp:
+            self.counts["cmd_duplicate"] += 1
+            return
+        self.counts["cmd_received"] += 1
+        self.tau_cmd = cmd.tau
+        self.cmd_stamp = cmd.stamp_ns
+        self.cmd_rx = self._now_s()
+        sent = self._sent.get(cmd.stamp_ns)
+        if sent is not None:  # sensor publish -> command receipt, wall time, both time bases
+            self.stats.latency(monotonic() - sent)
+        if self.sim_time:
+            self._pump()
+
+    def _on_kappa(self, msg: Vector3Stamped) -> None:
+        self.kappa_stamp = max(self.kappa_stamp, time_to_ns(msg.header.stamp))
+        self.learner_present = True
+        self._pump()
+
+    def _command(self) -> tuple[float, bool]:
+        """The torque to hold now and whether the command is stale (then zero torque)."""
+        if self.cmd_rx is None or self._now_s() - self.cmd_rx > self.params.config["cmd_timeout"]:
+            return 0.0, True
+        return self.tau_cmd, False
+
+    # --- stepping -------------------------------------------------------------------------------
+
+    def _step(self) -> None:
+        tau, stale = self._command()
+        self.counts["cmd_stale_steps"] += stale
+        if not self.plant.fell:
+            res = self.plant.step(tau, self.dt)
+            self.v_state += res.x_cost
+            self.tau_applied = res.tau_applied
+            if res.fell:
+                self.fell_at = res.t
+                self.get_logger().error(f"robot fell at t = {res.t:.3f} s")
+        else:
+            self.tau_applied = 0.0
+        self.k += 1
+        duration = self.params.config["duration"]
+        if duration > 0 and self.k * self.dt >= duration - 1e-9:
+            self.finished = True
+        self._publish_state(tau, stale)
+
+    def _publish_state(self, tau: float = 0.0, stale: bool = False) -> None:
+        if self.sim_time:
+            stamp = self.k * self.step_ns
+            self.pub_clock.publish(Clock(clock=ns_to_time(stamp)))  # type: ignore[union-attr]
+        else:
+            stamp = self.get_clock().now().nanoseconds
+        self._stamp_ns = stamp
+        st = self.plant.state
+        wall = monotonic()
+        self.pub_imu.publish(imu_msg(stamp, st.phi, st.phi_dot))
+        self.pub_wheel.publish(wheel_state_msg(stamp, st.theta, st.theta_dot, self.tau_applied))
+        self._sent[stamp] = wall
+        if len(self._sent) > 16:
+            self._sent.pop(next(iter(self._sent)))
+        if self.k % self.decim == 0 or self.finished:
+            d = self.plant.disturbance
+            t = self.k * self.dt
+            values = {
+                "t": t, "phi": st.phi, "phi_dot": st.phi_dot, "theta": st.theta,
+                "theta_dot": st.theta_dot, "tau_cmd": tau, "tau_applied": self.tau_applied,
+                "d1": float(d.d1(t)), "d2": float(d.d2(t)), "fell": float(self.plant.fell),
+                "cmd_stale": float(stale), "cmd_rejected": float(self.counts["cmd_rejected"]),
+                "V_c_state": self.v_state,
+            }
+            self.pub_tel.publish(named_vector_msg(stamp, SIM_FIELDS, values))
+
+    def _rt_tick(self) -> None:
+        if self.finished:
+            return
+        self.stats.tick(monotonic())
+        self._step()
+
+    def _blocked(self) -> bool:
+        """Lockstep: True while the command (or kappa) of the current instant is missing."""
+        t = self.k * self.step_ns
+        need_cmd = self.ctrl_ns > 0 and t % self.ctrl_ns == 0 and self.cmd_stamp < t
+        need_kappa = (
+            self.learn_ns > 0 and self.learner_present and t % self.learn_ns == 0
+            and self.kappa_stamp < t
+        )
+        if not (need_cmd or need_kappa):
+            return False
+        now = monotonic()
+        if self._block_t != t:
+            self._block_t, self._block_since, self._last_resend = t, now, now
+        waited = now - self._block_since
+        cfg = self.params.config
+        first = t == 0
+        if need_cmd and waited < (cfg["start_timeout"] if first else cfg["lockstep_timeout"]):
+            return self._resend(now)
+        if need_cmd:
+            self.counts["lockstep_cmd_timeouts"] += 1
+        if need_kappa and waited < (cfg["start_timeout"] if first else cfg["kappa_wait_timeout"]):
+            return self._resend(now)
+        if need_kappa:
+            self.counts["lockstep_kappa_timeouts"] += 1
+            self.learner_present = False  # until a correction arrives again
+        return False
+
+    def _resend(self, now: float) -> bool:
+        if now - self._last_resend >= RESEND_S:
+            self._last_resend = now
+            self.counts["state_resent"] += 1
+            self._publish_state()
+        return True
+
+    def _pump(self) -> None:
+        """Sim time: advance while lockstep and the wall pacing allow (bounded per call)."""
+        if not self.sim_time:
+            return
+        speed = self.params.config["speed"]
+        for _ in range(200):
+            if self.finished or self._blocked():
+                return
+            now = monotonic()
+            if speed > 0:
+                allowed = (now - self._wall0) * speed
+                sim_t = self.k * self.dt
+                if sim_t > allowed:
+                    return
+                if allowed - sim_t > 0.05 * speed:  # far behind (load, waiting): drop backlog
+                    self._wall0 = now - sim_t / speed
+            self.stats.tick(now)
+            self._step()
+
+    # --- diagnostics ----------------------------------------------------------------------------
+
+    def _diagnostics(self) -> list[Any]:
+        t = self.k * self.dt
+        wall = monotonic() - self._wall0
+        values: dict[str, object] = {
+            "t": t, "sim_time": self.sim_time, "fell": self.plant.fell,
+            "fell_at": self.fell_at if self.fell_at is not None else math.nan,
+            "V_c_state": self.v_state, "finished": self.finished,
+            "learner_present": self.learner_present,
+        }
+        values.update(self.stats.summary())
+        values.update(sorted(self.counts.items()))
+        if self.sim_time:
+            values["real_time_factor"] = t / wall if wall > 0 else math.nan
+        level, text = OK, "running"
+        if self.plant.fell:
+            level, text = ERROR, f"robot fell at t = {self.fell_at:.3f} s"
+        elif self.counts["cmd_stale_steps"] and self.k > 0 and self._command()[1]:
+            level, text = WARN, "torque command stale: zero torque"
+        return [status_msg("plant_sim: loop", level, text, values)]
+
+    def shutdown(self) -> None:
+        """Nothing to save."""
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of ``plant_sim``."""
+    return run_node(SimNode, SIM_SCHEMA, __doc__ or "", argv)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
