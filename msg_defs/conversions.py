@@ -72,7 +72,9 @@ def imu_msg(stamp_ns: int, phi: float, phi_dot: float, frame_id: str = BASE_FRAM
     return msg
 
 
-def roll_from_imu(msg: Imu, max_abs_phi: float = math.pi, max_abs_rate: float = 100.0) -> RollSample:
+def roll_from_imu(
+    msg: Imu, max_abs_phi: float = math.pi, max_abs_rate: float = 100.0
+) -> RollSample:
     """Read roll and roll rate; reject NaN, non-unit quaternions and out-of-range values."""
     q = msg.orientation
     _finite((q.w, q.x, q.y, q.z, msg.angular_velocity.x), "imu")
@@ -177,7 +179,9 @@ def kappa_from_msg(
 # --- stamped named vectors --------------------------------------------------------------------
 
 
-def named_vector_msg(stamp_ns: int, fields: Sequence[str], values: Mapping[str, float]) -> JointState:
+def named_vector_msg(
+    stamp_ns: int, fields: Sequence[str], values: Mapping[str, float]
+) -> JointState:
     """A stamped named vector: ``name`` = fields, ``position`` = values (NaN for missing)."""
     msg = JointState()
     msg.header.stamp = ns_to_time(stamp_ns)
@@ -189,9 +193,7 @@ def named_vector_msg(stamp_ns: int, fields: Sequence[str], values: Mapping[str, 
 def named_vector_from_msg(msg: JointState, required: Sequence[str] = ()) -> dict[str, float]:
     """Read a named vector into a dict; reject a length mismatch or a missing required field."""
     if len(msg.name) != len(msg.position):
-        raise RejectedMessage(
-            "malformed", f"{len(msg.name)} names but {len(msg.position)} values"
-        )
+        raise RejectedMessage("malformed", f"{len(msg.name)} names but {len(msg.position)} values")
     out = {str(n): float(v) for n, v in zip(msg.name, msg.position, strict=True)}
     missing = [f for f in required if f not in out]
     if missing:

@@ -84,8 +84,7 @@ class KappaBounds:
     def contains(self, kappa: tuple[float, float]) -> bool:
         """True if every component of ``kappa`` is finite and inside its bounds."""
         return all(
-            math.isfinite(kappa[i]) and self.k_min[i] <= kappa[i] <= self.k_max[i]
-            for i in range(2)
+            math.isfinite(kappa[i]) and self.k_min[i] <= kappa[i] <= self.k_max[i] for i in range(2)
         )
 
 

@@ -54,8 +54,19 @@ class ControlSample:
         """True if every numeric field is finite."""
         return all(
             math.isfinite(v)
-            for v in (self.t, self.x1, self.x2, self.s, self.zeta1, self.zeta2, self.u_tsmc,
-                      self.u_adp, self.u, self.d_alpha1, self.d_beta1)
+            for v in (
+                self.t,
+                self.x1,
+                self.x2,
+                self.s,
+                self.zeta1,
+                self.zeta2,
+                self.u_tsmc,
+                self.u_adp,
+                self.u,
+                self.d_alpha1,
+                self.d_beta1,
+            )
         )
 
 

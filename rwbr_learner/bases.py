@@ -23,8 +23,9 @@ def actor_basis(x1: float, x2: float) -> np.ndarray:
     return np.array([x1, x2, a, b, x1 * x2, a * a, b * b, a * b])
 
 
-def u_adp_interval(zeta1: float, zeta2: float, k_min: tuple[float, float],
-                   k_max: tuple[float, float]) -> tuple[float, float]:
+def u_adp_interval(
+    zeta1: float, zeta2: float, k_min: tuple[float, float], k_max: tuple[float, float]
+) -> tuple[float, float]:
     """The set of u_adp = -(kappa . zeta) reachable with kappa in K (eq. 9 read as a box)."""
     lo = hi = 0.0
     for z, kl, kh in ((zeta1, k_min[0], k_max[0]), (zeta2, k_min[1], k_max[1])):
@@ -34,8 +35,14 @@ def u_adp_interval(zeta1: float, zeta2: float, k_min: tuple[float, float],
     return lo, hi
 
 
-def kappa_from_u_adp(u_adp: float, zeta1: float, zeta2: float, k_min: tuple[float, float],
-                     k_max: tuple[float, float], eps: float = 1e-9) -> tuple[float, float]:
+def kappa_from_u_adp(
+    u_adp: float,
+    zeta1: float,
+    zeta2: float,
+    k_min: tuple[float, float],
+    k_max: tuple[float, float],
+    eps: float = 1e-9,
+) -> tuple[float, float]:
     """A kappa in K with -(kappa . zeta) as close to ``u_adp`` as K allows.
 
     Both gains get the same relative correction k = -u_adp / (zeta1 + zeta2) (zeta1 and zeta2

@@ -80,8 +80,9 @@ def make_learner(
     if mode == "rs-tsmc" and cfg.update == "adp":
         from rwbr_learner.rs_tsmc import ReplayPolicyIteration
 
-        return ReplayPolicyIteration(cfg, gains=gains, bounds=bounds, q_diag=q_diag, r=r,
-                                     dt=learner_dt)
+        return ReplayPolicyIteration(
+            cfg, gains=gains, bounds=bounds, q_diag=q_diag, r=r, dt=learner_dt
+        )
     if mode in ("rs-tsmc", "r-tsmc"):
         from rwbr_learner.radp import RadpLearner
 
@@ -89,8 +90,15 @@ def make_learner(
         # constraint in its optimisation (what reaches the robot is still inside K).
         update = cfg.update if mode == "rs-tsmc" else ("paper" if cfg.update == "paper" else "irl")
         return RadpLearner(
-            cfg, gains=gains, bounds=bounds, q_diag=q_diag, r=r, dt=learner_dt,
-            update=update, cost_on_total=(mode == "rs-tsmc"), constrained=(mode == "rs-tsmc"),
+            cfg,
+            gains=gains,
+            bounds=bounds,
+            q_diag=q_diag,
+            r=r,
+            dt=learner_dt,
+            update=update,
+            cost_on_total=(mode == "rs-tsmc"),
+            constrained=(mode == "rs-tsmc"),
             mode=mode,
         )
     if mode == "s-tsmc":

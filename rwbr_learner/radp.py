@@ -28,6 +28,7 @@ since K is the invariant the controller enforces for every mode.
 
 from __future__ import annotations
 
+import itertools
 import math
 import time
 from collections import deque
@@ -167,15 +168,16 @@ class RadpLearner:
         dphi = critic_basis(last.x1, last.x2) - critic_basis(first.x1, first.x2)
         reg = np.zeros(N_A)
         known = 0.0
-        for a, b in zip(interval[:-1], interval[1:], strict=True):
+        for a, b in itertools.pairwise(interval):
             h = b.t - a.t
             vphi = actor_basis(a.x1, a.x2)
             u_i = self.policy(a, w_a_eval)
             u_s = a.u_adp
             base = a.u_tsmc if self.cost_on_total else 0.0
             reg += 2.0 * r * vphi * (u_s - u_i) * h
-            known += (q1 * a.x1**2 + q2 * a.x2**2 + r * (base + u_i) ** 2
-                      + 2.0 * r * base * (u_s - u_i)) * h
+            known += (
+                q1 * a.x1**2 + q2 * a.x2**2 + r * (base + u_i) ** 2 + 2.0 * r * base * (u_s - u_i)
+            ) * h
         return dphi, reg, known, last.t - first.t, 0.0
 
     def _gradient_step(self, interval: list[ControlSample]) -> None:
@@ -186,13 +188,17 @@ class RadpLearner:
         r = self.r
         eps = float(self.w_c @ dphi)
         eta = np.zeros(N_A)
-        for a, b in zip(interval[:-1], interval[1:], strict=True):
+        for a, b in itertools.pairwise(interval):
             h = b.t - a.t
             vphi = actor_basis(a.x1, a.x2)
             ua = float(self.w_a @ vphi)
             base = a.u_tsmc if self.cost_on_total else 0.0
-            eps += (2.0 * r * (base + ua) * (a.u_adp - ua) + q1 * a.x1**2 + q2 * a.x2**2
-                    + r * (base + ua) ** 2) * h
+            eps += (
+                2.0 * r * (base + ua) * (a.u_adp - ua)
+                + q1 * a.x1**2
+                + q2 * a.x2**2
+                + r * (base + ua) ** 2
+            ) * h
             eta += 2.0 * r * vphi * (a.u_adp - ua) * h
         m_s = float(dphi @ dphi + eta @ eta + 1.0)
         self.w_c = self.w_c - self.cfg.lambda1 * dphi / m_s**2 * eps * T

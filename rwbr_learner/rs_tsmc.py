@@ -48,11 +48,7 @@ def candidate_grid(bounds: KappaBounds) -> np.ndarray:
     kmax = min(bounds.k_max)
     levels = np.linspace(kmin, kmax, LEVELS)
     rows = [
-        (lo, hi, e0, e1)
-        for lo in levels
-        for hi in levels
-        if hi >= lo
-        for (e0, e1) in BREAKPOINTS
+        (lo, hi, e0, e1) for lo in levels for hi in levels if hi >= lo for (e0, e1) in BREAKPOINTS
     ]
     return np.array(rows, dtype=float)
 
@@ -147,8 +143,10 @@ class ReplayPolicyIteration:
         theta = np.asarray(state["theta"], dtype=float)
         if theta.shape != (4,) or not np.all(np.isfinite(theta)):
             raise ValueError(f"rs-tsmc weights need a finite theta of 4 values, got {theta}")
-        if not (self.bounds.contains((theta[0], theta[0])) and self.bounds.contains(
-                (theta[1], theta[1]))):
+        if not (
+            self.bounds.contains((theta[0], theta[0]))
+            and self.bounds.contains((theta[1], theta[1]))
+        ):
             raise ValueError(f"rs-tsmc theta {theta.tolist()} puts kappa outside K")
         self.theta = theta
         if "w_c" in state:
@@ -172,7 +170,7 @@ class ReplayPolicyIteration:
 
     def _iterate(self) -> None:
         data = self._window()
-        t, x1, x2, s, u = data.T
+        t, x1, x2, _, u = data.T
         dts = np.diff(t)
         dt_c = float(np.median(dts))
         if not (dt_c > 0.0) or np.any(dts > 3.0 * dt_c):  # a gap: the replay would be wrong
@@ -188,14 +186,24 @@ class ReplayPolicyIteration:
         d_star = np.concatenate((d_star, np.full(n_tail, recent)))
         cand = np.vstack((self.grid, self.theta[None, :]))
         all_costs = replay_cost(
-            x1[0], x2[0], d_star, dt_c, every, self.gains, cand, alpha, env0, self.q_diag,
-            self.r, self.cfg.fall_angle,
+            x1[0],
+            x2[0],
+            d_star,
+            dt_c,
+            every,
+            self.gains,
+            cand,
+            alpha,
+            env0,
+            self.q_diag,
+            self.r,
+            self.cfg.fall_angle,
         )
         costs, current = all_costs[:-1], all_costs[-1]
         cand = self.grid
         # Robustness prior for ties (a window without large |s| says nothing about hi): prefer
         # the candidate whose gains rise more when |s| grows.
-        score = costs * (1.0 + 1e-3 * (self.bounds.k_max[0] - cand[:, 1]))
+        score = costs * (1.0 + 1e-3 * (self.bounds.k_max[0] - cand[:, 1]) + 1e-4 * cand[:, 2])
         best = int(np.argmin(score))
         if np.isfinite(costs[best]) and (
             not np.isfinite(current) or costs[best] < current * (1.0 - self.cfg.switch_margin)

@@ -162,8 +162,11 @@ class RwbrPlant:
             w4 = (tau + ec) * inv_i2 - a4
             phi += h / 6.0 * (phid + 2.0 * v2 + 2.0 * v3 + v4)
             phid += h / 6.0 * (a1 + 2.0 * a2 + 2.0 * a3 + a4)
-            th += h / 6.0 * (thd + 2.0 * (thd + 0.5 * h * w1) + 2.0 * (thd + 0.5 * h * w2)
-                             + (thd + h * w3))
+            th += (
+                h
+                / 6.0
+                * (thd + 2.0 * (thd + 0.5 * h * w1) + 2.0 * (thd + 0.5 * h * w2) + (thd + h * w3))
+            )
             thd += h / 6.0 * (w1 + 2.0 * w2 + 2.0 * w3 + w4)
             c = q1 * phi * phi + q2 * phid * phid
             cost += 0.5 * h * (prev_c + c)

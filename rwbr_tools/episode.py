@@ -78,8 +78,10 @@ class EpisodeConfig:
         """A JSON-serialisable dict of every setting (enough to rerun)."""
         d = asdict(self)
         for k in ("true_params", "nominal_params", "gains", "bounds", "limits", "learner"):
-            d[k] = {kk: (str(vv) if isinstance(vv, float) and math.isinf(vv) else vv)
-                    for kk, vv in d[k].items()}
+            d[k] = {
+                kk: (str(vv) if isinstance(vv, float) and math.isinf(vv) else vv)
+                for kk, vv in d[k].items()
+            }
         return d
 
 
@@ -129,8 +131,14 @@ class EpisodeResult:
 def build_learner(cfg: EpisodeConfig) -> Learner:
     """The learner core for ``cfg.controller`` (plain TSMC gets the null learner)."""
     return make_learner(
-        cfg.controller, cfg.learner, gains=cfg.gains, bounds=cfg.bounds, q_diag=cfg.q_diag,
-        r=cfg.r, learner_dt=1.0 / cfg.learner_hz, nominal=cfg.nominal_params,
+        cfg.controller,
+        cfg.learner,
+        gains=cfg.gains,
+        bounds=cfg.bounds,
+        q_diag=cfg.q_diag,
+        r=cfg.r,
+        learner_dt=1.0 / cfg.learner_hz,
+        nominal=cfg.nominal_params,
     )
 
 
@@ -140,8 +148,13 @@ def run_episode(
     """Run one episode; ``progress(fraction)`` is called about 50 times if given."""
     dist = Disturbance(case=cfg.case, noise_std=cfg.noise_std, seed=cfg.seed)
     plant = RwbrPlant(
-        cfg.true_params, dist, PlantState(cfg.phi0, cfg.phi_dot0), cfg.limits, cfg.max_step,
-        cfg.fall_angle, cfg.q_diag,
+        cfg.true_params,
+        dist,
+        PlantState(cfg.phi0, cfg.phi_dot0),
+        cfg.limits,
+        cfg.max_step,
+        cfg.fall_angle,
+        cfg.q_diag,
     )
     ctrl = Tsmc(cfg.gains, cfg.nominal_params, cfg.bounds)
     learner = build_learner(cfg)
@@ -152,8 +165,22 @@ def run_episode(
     kappa: tuple[float, float] | None = None
     kappa_t = -math.inf
     r = cfg.r
-    names = ("t", "phi", "phi_dot", "x1", "x2", "s", "u_tsmc", "u_adp", "u", "tau",
-             "d_alpha1", "d_beta1", "V_c", "theta_dot")
+    names = (
+        "t",
+        "phi",
+        "phi_dot",
+        "x1",
+        "x2",
+        "s",
+        "u_tsmc",
+        "u_adp",
+        "u",
+        "tau",
+        "d_alpha1",
+        "d_beta1",
+        "V_c",
+        "theta_dot",
+    )
     rows = np.full((n, len(names)), np.nan)
     lrows: list[dict[str, float]] = []
     v_state = v_eff = 0.0
@@ -174,14 +201,27 @@ def run_episode(
         v_eff += r * out.u * out.u * dt
         applied += valid
         peak_phi = max(peak_phi, abs(st.phi))
-        rows[k] = (t, st.phi, st.phi_dot, out.x1, out.x2, out.s, out.u_tsmc, out.u_adp, out.u,
-                   out.tau, out.kappa[0], out.kappa[1], v_state + v_eff, st.theta_dot)
+        rows[k] = (
+            t,
+            st.phi,
+            st.phi_dot,
+            out.x1,
+            out.x2,
+            out.s,
+            out.u_tsmc,
+            out.u_adp,
+            out.u,
+            out.tau,
+            out.kappa[0],
+            out.kappa[1],
+            v_state + v_eff,
+            st.theta_dot,
+        )
         learner.observe(ControlSample.from_output(t, out, valid))
         if k % every == 0:
             lo = learner.tick(t)
             kappa, kappa_t = lo.kappa, t
-            lrows.append({"t": t, **lo.telemetry, "d_alpha1": lo.kappa[0],
-                          "d_beta1": lo.kappa[1]})
+            lrows.append({"t": t, **lo.telemetry, "d_alpha1": lo.kappa[0], "d_beta1": lo.kappa[1]})
         if res.fell and fell_at is None:
             fell_at = res.t
             rows = rows[: k + 1]
@@ -194,6 +234,16 @@ def run_episode(
     keys = sorted({key for row in lrows for key in row})
     lseries = {key: np.array([row.get(key, np.nan) for row in lrows]) for key in keys}
     return EpisodeResult(
-        cfg, v_state + v_eff, v_state, v_eff, plant.fell, fell_at, plant.peak_tau,
-        plant.peak_wheel_speed, peak_phi, applied / max(1, len(rows)), series, lseries,
+        cfg,
+        v_state + v_eff,
+        v_state,
+        v_eff,
+        plant.fell,
+        fell_at,
+        plant.peak_tau,
+        plant.peak_wheel_speed,
+        peak_phi,
+        applied / max(1, len(rows)),
+        series,
+        lseries,
     )

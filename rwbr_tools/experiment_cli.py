@@ -1,0 +1,135 @@
+"""``rwbr experiment``: the batch experiment of the paper's Table II (no ROS needed)."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from dataclasses import replace
+from pathlib import Path
+
+from rwbr_tools.config import load_episode_config
+from rwbr_tools.episode import CONTROLLERS
+from rwbr_tools.experiment import format_table, run_table
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    """Add the ``experiment`` subcommand."""
+    p = sub.add_parser(
+        "experiment",
+        help="run TSMC / RS-TSMC / R-TSMC / S-TSMC on case 1 and 2 and print Table II",
+        description="Batch experiment of the paper's section 4.1 with the pure cores (no ROS). "
+        "Prints V_c of eq. 11 per controller and case, the improvement over TSMC, and the "
+        "paper's Table II values beside ours (labelled as the paper's). The same seed gives the "
+        "same numbers. Settings not given as flags come from --config (YAML) or the defaults "
+        "(the paper's values where it gives them, see docs/parameters.md).",
+        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+    )
+    p.add_argument(
+        "--case",
+        type=int,
+        action="append",
+        choices=(1, 2),
+        help="disturbance case (eq. 27 or 28); repeat for several (default: both)",
+    )
+    p.add_argument(
+        "--controller",
+        action="append",
+        choices=CONTROLLERS,
+        help="controller; repeat for several (default: all)",
+    )
+    p.add_argument("--duration", type=float, default=None, help="episode length in s (50)")
+    p.add_argument("--phi0", type=float, default=None, help="initial roll angle in rad (0.1)")
+    p.add_argument("--control-hz", type=float, default=None, help="TSMC rate in Hz (50)")
+    p.add_argument("--learner-hz", type=float, default=None, help="learner rate in Hz (25)")
+    p.add_argument("--seed", type=int, default=None, help="seed of noise and exploration (0)")
+    p.add_argument(
+        "--noise",
+        type=float,
+        default=None,
+        help="std of the pavement noise torque on d1 in N m (0: off, as the paper)",
+    )
+    p.add_argument(
+        "--const-grid",
+        type=int,
+        default=5,
+        help="levels per gain of the best-constant-kappa search (0: skip)",
+    )
+    p.add_argument("--config", type=Path, default=None, help="YAML file of settings")
+    p.add_argument("--json", type=Path, default=None, help="write every run to this JSON file")
+    p.add_argument("--plots", type=Path, default=None, help="write Fig. 5-8 style PNGs here")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Execute ``rwbr experiment``."""
+    try:
+        base = load_episode_config(args.config) if args.config else None
+        overrides = {
+            "duration": args.duration,
+            "phi0": args.phi0,
+            "control_hz": args.control_hz,
+            "learner_hz": args.learner_hz,
+            "seed": args.seed,
+            "noise_std": args.noise,
+        }
+        base = load_episode_config(
+            None, {k: v for k, v in overrides.items() if v is not None}, base=base
+        )
+    except (ValueError, OSError) as exc:
+        print(f"rwbr experiment: {exc}", file=sys.stderr)
+        return 2
+    if args.const_grid < 0:
+        print("rwbr experiment: --const-grid must be >= 0", file=sys.stderr)
+        return 2
+    cases = args.case or [1, 2]
+    controllers = args.controller or list(CONTROLLERS)
+    n_runs = len(cases) * (len(set(controllers) | {"tsmc"}) + args.const_grid**2)
+    bar = None
+    if not args.no_progress:
+        from tqdm import tqdm
+
+        bar = tqdm(total=n_runs, desc="episodes", unit="run", file=sys.stderr)
+    rows, results = run_table(
+        base,
+        cases,
+        controllers,
+        args.const_grid,
+        progress=(bar.update if bar is not None else None),
+    )
+    if bar is not None:
+        bar.close()
+    print(format_table(rows))
+    if args.json:
+        doc = {
+            "paper": "Online robust self-learning TSMC for RWBR (Table II)",
+            "runs": [_clean(r.summary()) for r in results],
+        }
+        args.json.parent.mkdir(parents=True, exist_ok=True)
+        args.json.write_text(json.dumps(doc, indent=2))
+        print(f"wrote {args.json}")
+    if args.plots:
+        from rwbr_tools.plots import plot_results
+
+        for path in plot_results(results, args.plots):
+            print(f"wrote {path}")
+    return 0
+
+
+def _clean(obj: object) -> object:
+    """JSON-safe: NaN/inf become null/strings, tuples lists."""
+    if isinstance(obj, dict):
+        return {k: _clean(v) for k, v in obj.items()}
+    if isinstance(obj, list | tuple):
+        return [_clean(v) for v in obj]
+    if isinstance(obj, float):
+        if math.isnan(obj):
+            return None
+        if math.isinf(obj):
+            return "inf" if obj > 0 else "-inf"
+    return obj
+
+
+__all__ = ["register", "replace"]
