@@ -25,7 +25,7 @@ class LearnerConfig:
     explore_std: float = 0.3  # std of the exploration added to kappa (irl, paper updates)
     explore_until: float = 20.0  # s: exploration stops after this time (0: never explore)
     window: float = 10.0  # s of recorded data the policy evaluation uses (adp, irl)
-    refit_every: int = 25  # learner ticks between two policy iterations (adp, irl)
+    refit_period: float = 1.0  # s between two policy iterations (adp, irl)
     pi_iterations: int = 3  # policy-iteration sweeps per refit (irl)
     warmup: float = 2.0  # s of data before the first policy iteration (adp, irl)
     tail: float = 2.0  # s: adp replay continues past the data with d* held at its recent mean
@@ -40,7 +40,15 @@ class LearnerConfig:
     def __post_init__(self) -> None:
         if self.update not in UPDATES:
             raise ValueError(f"learner update must be one of {UPDATES}, got {self.update!r}")
-        positive = ("lambda1", "lambda2", "window", "ridge", "max_weight_norm", "env_tau")
+        positive = (
+            "lambda1",
+            "lambda2",
+            "window",
+            "ridge",
+            "max_weight_norm",
+            "env_tau",
+            "refit_period",
+        )
         for name in positive:
             v = getattr(self, name)
             if not (math.isfinite(v) and v > 0):
@@ -49,8 +57,8 @@ class LearnerConfig:
             v = getattr(self, name)
             if not (math.isfinite(v) and v >= 0):
                 raise ValueError(f"learner {name} must be finite and >= 0, got {v!r}")
-        if self.refit_every < 1 or self.pi_iterations < 1:
-            raise ValueError("learner refit_every and pi_iterations must be >= 1")
+        if self.pi_iterations < 1:
+            raise ValueError(f"learner pi_iterations must be >= 1, got {self.pi_iterations!r}")
         for name in ("warmup", "tail", "env_tau", "switch_margin", "fall_angle"):
             v = getattr(self, name)
             if not (math.isfinite(v) and v >= 0):

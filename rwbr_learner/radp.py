@@ -17,7 +17,7 @@ with u_s the applied self-learning part, u_i the evaluated policy and u_{i+1} = 
 * ``irl``: off-policy integral RL as in robust ADP [27]: u_i is the previous policy and u_{i+1}
   the improved one, W_c, W_a (and an average-cost offset rho, since d* never dies out) solved by
   least squares over the last ``window`` seconds of intervals, ``pi_iterations`` sweeps every
-  ``refit_every`` ticks; exploration noise on kappa until ``explore_until`` makes W_a
+  ``refit_period`` seconds; exploration noise on kappa until ``explore_until`` makes W_a
   identifiable.
 
 ``cost_on_total`` False is R-TSMC's reading of Remark 2: the running cost weighs u_adp, not
@@ -85,6 +85,7 @@ class RadpLearner:
         self.last: ControlSample | None = None
         self.intervals: deque[tuple[float, list[ControlSample]]] = deque()
         self.ticks = 0
+        self.last_refit = -math.inf
         self.iteration = 0
         self.residual = math.nan
         self.samples_rejected = 0
@@ -112,7 +113,8 @@ class RadpLearner:
                 while self.intervals and self.intervals[0][0] < t - self.cfg.window:
                     self.intervals.popleft()
                 span = self.intervals[-1][0] - self.intervals[0][1][0].t
-                if self.ticks % self.cfg.refit_every == 0 and span >= self.cfg.warmup:
+                if t - self.last_refit >= self.cfg.refit_period - 1e-9 and span >= self.cfg.warmup:
+                    self.last_refit = t
                     for _ in range(self.cfg.pi_iterations):
                         self._least_squares()
         kappa = (0.0, 0.0)

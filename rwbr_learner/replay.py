@@ -65,24 +65,29 @@ def replay_cost(
     cost = np.zeros(c)
     g = gains
     r0 = g.q0 / g.p0
+    r1 = g.q1 / g.p1
+    a0, b0, a1, b1 = g.alpha0, g.beta0, g.alpha1, g.beta1
+    floor = g.x1_floor
     q1w, q2w = q_diag
-    fell = np.zeros(c, dtype=bool)
+    peak = np.zeros(c)
     pending = None
-    for k in range(d_star.shape[0]):
+    abs_, maximum, copysign, sqrt = np.abs, np.maximum, np.copysign, np.sqrt
+    for k, d in enumerate(d_star.tolist()):
         if pending is not None:
             kap = pending
             pending = None
-        s = x2 + g.alpha0 * x1 + g.beta0 * odd_pow_v(x1, g.q0, g.p0)
-        dpow = r0 * np.maximum(np.abs(x1), g.x1_floor) ** (r0 - 1.0) * x2
-        z2 = odd_pow_v(s, g.q1, g.p1)
-        u = -(g.alpha0 * x2 + g.beta0 * dpow) - (g.alpha1 + kap) * s - (g.beta1 + kap) * z2
+        ax1 = abs_(x1)
+        s = x2 + a0 * x1 + b0 * copysign(ax1**r0, x1)
+        dpow = r0 * maximum(ax1, floor) ** (r0 - 1.0) * x2
+        z2 = copysign(abs_(s) ** r1, s)
+        u = -(a0 * x2 + b0 * dpow) - (a1 + kap) * s - (b1 + kap) * z2
         if k % every == 0:
             env = (1.0 - env_alpha) * env + env_alpha * s * s
-            pending = schedule_kappa(np.sqrt(env), lo, hi, e0, e1)
-        x2n = x2 + dt * (u + d_star[k])
-        x1n = x1 + 0.5 * dt * (x2 + x2n)
+            pending = schedule_kappa(sqrt(env), lo, hi, e0, e1)
+        x2n = x2 + dt * (u + d)
         cost += (q1w * x1 * x1 + q2w * x2 * x2 + r * u * u) * dt
-        x1, x2 = x1n, x2n
-        fell |= np.abs(x1) > fall_angle
-    cost[fell] = np.inf
+        x1 = x1 + 0.5 * dt * (x2 + x2n)
+        x2 = x2n
+        peak = maximum(peak, ax1)
+    cost[peak > fall_angle] = np.inf
     return cost

@@ -16,7 +16,7 @@ iteration -- but changes what the critic and the actor are:
   schedule on the envelope e of |s| (low gains while |s| is small, higher when it grows): the
   state-dependent correction that the reproduction notes found to pay. theta = (lo, hi, e0, e1)
   ranges over a grid inside K, so every output is in K by construction.
-* Improvement: every ``refit_every`` ticks the candidate with the lowest replayed V_c becomes the
+* Improvement: every ``refit_period`` seconds the candidate with the lowest replayed V_c becomes the
   policy if it beats the current one by ``switch_margin`` (hysteresis against dithering).
 * Safety floor: kappa_i >= f(|x1|), rising from kappa_min to 0 over ``safety_x1``: the gains are
   never lowered while the robot is far from upright, a shrinking of K that keeps the finite-time
@@ -87,6 +87,7 @@ class ReplayPolicyIteration:
         self.env = 0.0
         self.iteration = 0
         self.ticks = 0
+        self.last_refit = -math.inf
         self.samples_rejected = 0
         self.last_cost = math.nan
         self.improvement = 0.0
@@ -121,10 +122,11 @@ class ReplayPolicyIteration:
             x1 = 0.0
         data_span = (self.samples[-1][0] - self.samples[0][0]) if self.samples else 0.0
         if (
-            self.ticks % self.cfg.refit_every == 0
+            t - self.last_refit >= self.cfg.refit_period - 1e-9
             and data_span >= self.cfg.warmup
             and len(self.samples) > 10
         ):
+            self.last_refit = t
             self._iterate()
         k = float(schedule_kappa(np.array(math.sqrt(self.env)), *self.theta))
         floor = self._safety_floor(x1)

@@ -1,0 +1,267 @@
+"""``radp_learner``: the RADP learner cores (rwbr_learner.factory.make_learner) as a ROS 2 node.
+
+Learns from the controller's telemetry only: every telemetry message becomes a ControlSample fed
+to ``learner.observe``. At every learner instant (the grid of period 1/learner_hz from t = 0 on
+the telemetry's time ``t``; ``trigger:=samples``, the default) the node observes the sample of
+that instant and then calls ``learner.tick(t)``, exactly as the batch episode does; with
+``trigger:=timer`` a timer on the node clock (sim time when use_sim_time) ticks instead. The
+correction kappa is published stamped with the stamp of the telemetry it was computed from, with
+validity horizon ``kappa_horizon`` (z); a kappa that is non-finite or outside K is never
+published (counted). Learner telemetry (LEARNER_FIELDS) follows every tick.
+
+Weights: ``weights_file`` (JSON) is loaded at start if it exists and written on shutdown when
+``save_on_shutdown`` is true. Changing ``mode`` or any ``learner.*`` setting rebuilds the learner;
+changing ``reset_learner`` to any new value resets its weights.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import sys
+from collections import Counter
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+from geometry_msgs.msg import Vector3Stamped
+from rclpy.node import Node
+from sensor_msgs.msg import JointState
+
+from msg_defs import CONTROL_TELEMETRY, GAIN_CORRECTION, LEARNER_TELEMETRY
+from msg_defs.conversions import (
+    RejectedMessage,
+    kappa_msg,
+    named_vector_from_msg,
+    named_vector_msg,
+    time_to_ns,
+)
+from msg_defs.diagnostics import OK, WARN, status_msg
+from msg_defs.fields import LEARNER_FIELDS
+from msg_defs.qos import to_rclpy
+from rwbr_learner.base import ControlSample, Learner
+from rwbr_learner.factory import make_learner
+from rwbr_tools.loop_stats import LoopStats
+from rwbr_tools.ros_node import create_diagnostics, monotonic, run_node
+from rwbr_tools.ros_params import LEARNER_SCHEMA, BoundParams
+
+FROZEN = ("learner_hz", "trigger", "executor", "diagnostics_hz")
+SAMPLE_FIELDS = (
+    "t",
+    "x1",
+    "x2",
+    "s",
+    "zeta1",
+    "zeta2",
+    "u_tsmc",
+    "u_adp",
+    "u",
+    "d_alpha1",
+    "d_beta1",
+    "kappa_valid",
+)
+
+
+def sample_from_values(v: dict[str, float]) -> ControlSample:
+    """The ControlSample of one telemetry record (fields of CONTROL_FIELDS)."""
+    return ControlSample(
+        v["t"],
+        v["x1"],
+        v["x2"],
+        v["s"],
+        v["zeta1"],
+        v["zeta2"],
+        v["u_tsmc"],
+        v["u_adp"],
+        v["u"],
+        v["d_alpha1"],
+        v["d_beta1"],
+        v["kappa_valid"] > 0.5,
+    )
+
+
+def build_learner(cfg: dict[str, Any]) -> Learner:
+    """The learner core for a node configuration (see rwbr_tools.ros_params.LEARNER_SCHEMA)."""
+    return make_learner(
+        cfg["mode"],
+        cfg["learner"],
+        gains=cfg["gains"],
+        bounds=cfg["bounds"],
+        q_diag=cfg["q_diag"],
+        r=cfg["r"],
+        learner_dt=1.0 / cfg["learner_hz"],
+        nominal=cfg["nominal"],
+    )
+
+
+class LearnerNode(Node):
+    """Thin adapter around a :class:`Learner` core."""
+
+    def __init__(self, node_name: str = "radp_learner", **kwargs: Any) -> None:
+        super().__init__(node_name, **kwargs)
+        self.params = BoundParams(self, LEARNER_SCHEMA, self._on_params, frozen=FROZEN)
+        cfg = self.params.config
+        self.learner = build_learner(cfg)
+        self.period = 1.0 / cfg["learner_hz"]
+        self.counts: Counter[str] = Counter()
+        self.stats = LoopStats(self.period)
+        self.next_t: float | None = None
+        self.last_t = -math.inf
+        self.last_stamp = 0
+        self.new_samples = 0
+        self.iteration = 0
+        self._last_kappa: Vector3Stamped | None = None
+        self._load_weights()
+        self.pub_kappa = self.create_publisher(
+            Vector3Stamped, GAIN_CORRECTION.name, to_rclpy(GAIN_CORRECTION.qos)
+        )
+        self.pub_tel = self.create_publisher(
+            JointState, LEARNER_TELEMETRY.name, to_rclpy(LEARNER_TELEMETRY.qos)
+        )
+        self.create_subscription(
+            JointState,
+            CONTROL_TELEMETRY.name,
+            self._on_telemetry,
+            to_rclpy(CONTROL_TELEMETRY.qos),
+        )
+        if cfg["trigger"] == "timer":
+            self.timer = self.create_timer(self.period, self._on_timer)
+        create_diagnostics(self, 1.0 / cfg["diagnostics_hz"], self._diagnostics)
+
+    # --- parameters and weights ---------------------------------------------------------------
+
+    def _on_params(self, cfg: dict[str, Any], changed: set[str]) -> None:
+        rebuild = {"mode", "q_diag", "r"} | {
+            k
+            for k in self.params.values
+            if k.split(".")[0] in ("learner", "gains", "bounds", "nominal")
+        }
+        if changed & rebuild:
+            self.learner = build_learner(cfg)
+            self.counts["rebuilt"] += 1
+            self.get_logger().info(f"learner rebuilt: mode {cfg['mode']}")
+        elif "reset_learner" in changed:
+            self.learner.reset()
+            self.counts["resets"] += 1
+            self.get_logger().info("learner reset")
+
+    def _weights_path(self) -> Path | None:
+        f = self.params.config["weights_file"]
+        return Path(f) if f else None
+
+    def _load_weights(self) -> None:
+        path = self._weights_path()
+        if path is None or not path.exists():
+            return
+        data = json.loads(path.read_text())
+        if data.get("mode") != self.params.config["mode"]:
+            self.get_logger().warn(f"{path} holds weights of mode {data.get('mode')}: ignored")
+            return
+        self.learner.load_state_dict(data["state"])
+        self.get_logger().info(f"weights loaded from {path}")
+
+    def save_weights(self) -> Path | None:
+        """Write the weights to ``weights_file`` (if set); returns the path written."""
+        path = self._weights_path()
+        if path is None:
+            return None
+        path.parent.mkdir(parents=True, exist_ok=True)
+        data = {"mode": self.params.config["mode"], "state": self.learner.state_dict()}
+        tmp = path.with_suffix(path.suffix + ".tmp")
+        tmp.write_text(json.dumps(data))
+        tmp.replace(path)
+        return path
+
+    # --- telemetry in, ticks ------------------------------------------------------------------
+
+    def _on_telemetry(self, msg: JointState) -> None:
+        try:
+            values = named_vector_from_msg(msg, SAMPLE_FIELDS)
+        except RejectedMessage as exc:
+            self.counts["telemetry_rejected"] += 1
+            self.counts[f"telemetry_rejected_{exc.reason}"] += 1
+            return
+        sample = sample_from_values(values)
+        stamp = time_to_ns(msg.header.stamp)
+        if sample.t == self.last_t:  # re-sent by a lockstep wait: re-send our answer
+            self.counts["telemetry_duplicate"] += 1
+            k = self._last_kappa
+            if k is not None and time_to_ns(k.header.stamp) == stamp:
+                self.pub_kappa.publish(k)
+            return
+        if sample.t < self.last_t:
+            if sample.t > self.last_t - 1.0:
+                self.counts["telemetry_rejected"] += 1
+                self.counts["telemetry_rejected_out_of_order"] += 1
+                return
+            self.counts["controller_restarts"] += 1  # its time restarted: restart the grid
+            self.next_t = None
+        if not self.learner.observe(sample):
+            self.counts["samples_rejected"] += 1
+        self.last_t, self.last_stamp = sample.t, stamp
+        self.new_samples += 1
+        if self.params.config["trigger"] != "samples":
+            return
+        if self.next_t is None:
+            self.next_t = math.ceil(sample.t / self.period - 1e-6) * self.period
+        if sample.t >= self.next_t - 1e-6:
+            self.next_t += self.period
+            if sample.t - self.next_t > self.period:
+                self.next_t = math.ceil(sample.t / self.period + 1e-6) * self.period
+            self.tick(sample.t, stamp)
+
+    def _on_timer(self) -> None:
+        if self.new_samples:
+            self.tick(self.last_t, self.get_clock().now().nanoseconds)
+
+    def tick(self, t: float, stamp_ns: int) -> None:
+        """One learner step at time ``t``; publish kappa stamped ``stamp_ns`` if it is valid."""
+        cfg = self.params.config
+        start = monotonic()
+        out = self.learner.tick(t)
+        took = monotonic() - start
+        self.stats.tick(start)
+        self.stats.compute(took)
+        self.new_samples = 0
+        self.iteration += 1
+        kappa = (float(out.kappa[0]), float(out.kappa[1]))
+        if cfg["bounds"].contains(kappa):
+            msg = kappa_msg(stamp_ns, kappa[0], kappa[1], cfg["kappa_horizon"])
+            self.pub_kappa.publish(msg)
+            self._last_kappa = msg
+        else:
+            self.counts["kappa_invalid_not_published"] += 1
+        tel = {"iteration": float(self.iteration), "update_time_ms": took * 1e3, **out.telemetry}
+        tel.update({"t": t, "d_alpha1": kappa[0], "d_beta1": kappa[1]})
+        tel.setdefault("samples_rejected", float(self.counts["samples_rejected"]))
+        self.pub_tel.publish(named_vector_msg(stamp_ns, LEARNER_FIELDS, tel))
+
+    # --- diagnostics ----------------------------------------------------------------------------
+
+    def _diagnostics(self) -> list[Any]:
+        values: dict[str, object] = {
+            "mode": self.params.config["mode"],
+            "iteration": self.iteration,
+            "t": self.last_t,
+        }
+        values.update(self.stats.summary())
+        values.update(sorted(self.counts.items()))
+        bad = self.counts["kappa_invalid_not_published"]
+        level, text = (WARN, f"{bad} invalid kappa not published") if bad else (OK, "running")
+        return [status_msg("radp_learner: loop", level, text, values)]
+
+    def shutdown(self) -> None:
+        """Save the weights if asked to."""
+        if self.params.config["save_on_shutdown"]:
+            path = self.save_weights()
+            if path is not None:
+                print(f"radp_learner: weights saved to {path}", file=sys.stderr)
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of ``radp_learner``."""
+    return run_node(LearnerNode, LEARNER_SCHEMA, __doc__ or "", argv)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
