@@ -1,0 +1,100 @@
+"""Batch experiment: RS-TSMC learns without falling, baselines run, output schema, settings."""
+
+import json
+
+import pytest
+
+from rwbr_tools.cli import main
+from rwbr_tools.config import load_episode_config
+from rwbr_tools.episode import EpisodeConfig, run_episode
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("case", [1, 2])
+@pytest.mark.parametrize("rates", [(50.0, 25.0), (100.0, 100.0)])
+def test_rs_tsmc_never_falls_and_beats_tsmc(case, rates):
+    hz, lhz = rates
+    tsmc = run_episode(EpisodeConfig(case=case, controller="tsmc", control_hz=hz, learner_hz=lhz))
+    rs = run_episode(EpisodeConfig(case=case, controller="rs-tsmc", control_hz=hz, learner_hz=lhz))
+    assert not tsmc.fell and not rs.fell
+    assert rs.V_c < 0.95 * tsmc.V_c  # at least 5 % better
+    # it really learned: the policy moved away from plain TSMC and its corrections were applied
+    assert rs.learner_series["iteration"][-1] >= 40
+    assert rs.kappa_applied_fraction > 0.95
+
+
+@pytest.mark.parametrize("controller", ["r-tsmc", "s-tsmc"])
+@pytest.mark.parametrize("case", [1, 2])
+def test_baselines_run(controller, case):
+    res = run_episode(EpisodeConfig(case=case, controller=controller, duration=8.0))
+    assert res.V_c > 0 and res.series["t"].size > 0
+
+
+def test_same_seed_same_numbers():
+    cfg = EpisodeConfig(case=1, controller="rs-tsmc", duration=6.0, noise_std=0.01, seed=7)
+    assert run_episode(cfg).V_c == run_episode(cfg).V_c
+    other = EpisodeConfig(case=1, controller="rs-tsmc", duration=6.0, noise_std=0.01, seed=8)
+    assert run_episode(other).V_c != run_episode(cfg).V_c
+
+
+def test_experiment_cli_json_schema_and_plots(tmp_path, capsys):
+    out = tmp_path / "runs.json"
+    plots = tmp_path / "plots"
+    rc = main(
+        [
+            "experiment",
+            "--duration",
+            "4",
+            "--const-grid",
+            "2",
+            "--json",
+            str(out),
+            "--plots",
+            str(plots),
+            "--no-progress",
+        ]
+    )
+    assert rc == 0
+    text = capsys.readouterr().out
+    assert "V_c (paper)" in text and "rs-tsmc" in text and "const-kappa" in text
+    doc = json.loads(out.read_text())
+    runs = doc["runs"]
+    assert len(runs) == 2 * (4 + 1)
+    keys = {
+        "case",
+        "controller",
+        "control_hz",
+        "learner_hz",
+        "duration",
+        "phi0",
+        "V_c",
+        "fell",
+        "peak_tau",
+        "peak_wheel_speed",
+        "settings",
+    }
+    for run in runs:
+        assert keys <= set(run)
+        assert run["duration"] == 4.0
+    # the settings are enough to rerun: rebuild the config and get the same V_c
+    rs = next(r for r in runs if r["controller"] == "rs-tsmc" and r["case"] == 2)
+    cfg = load_episode_config(None, rs["settings"])
+    assert run_episode(cfg).V_c == pytest.approx(rs["V_c"], rel=1e-12)
+    assert sorted(p.name for p in plots.iterdir()) == [
+        "case1_states.png",
+        "case1_weights.png",
+        "case2_states.png",
+        "case2_weights.png",
+    ]
+
+
+def test_bad_settings_give_clear_errors(tmp_path, capsys):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("duration: 10\ngains:\n  alpha1: -2\n")
+    assert main(["experiment", "--config", str(bad), "--no-progress"]) == 2
+    assert "alpha1" in capsys.readouterr().err
+    bad.write_text("durashun: 10\n")
+    with pytest.raises(ValueError, match="durashun"):
+        load_episode_config(bad)
+    with pytest.raises(ValueError, match="multiple"):
+        EpisodeConfig(control_hz=50, learner_hz=30)

@@ -1,0 +1,154 @@
+"""Learner cores: Riccati convergence of the data-driven iteration, bounded weights, K."""
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from rwbr_control.tsmc import KappaBounds, TsmcGains
+from rwbr_learner.base import ControlSample
+from rwbr_learner.bases import kappa_from_u_adp, u_adp_interval
+from rwbr_learner.factory import LearnerConfig, make_learner
+from rwbr_learner.radp import RadpLearner
+from rwbr_tools.episode import EpisodeConfig, run_episode
+
+SQRT3 = math.sqrt(3.0)
+
+
+def _linear_data(duration: float = 30.0, dt: float = 0.02, seed: int = 0):
+    """Double integrator x1' = x2, x2' = u under a stabilising policy plus probing noise."""
+    rng = np.random.default_rng(seed)
+    x1, x2 = 0.5, 0.0
+    freqs = rng.uniform(0.5, 8.0, 8)
+    phases = rng.uniform(0, 2 * np.pi, 8)
+    out = []
+    h = dt / 20
+    for k in range(int(duration / dt)):
+        t = k * dt
+        u = -x1 - 2.0 * x2 + 0.5 * float(np.sin(freqs * t + phases).sum())
+        out.append(ControlSample(t, x1, x2, 0.0, 0.0, 0.0, 0.0, u, u))
+        for _ in range(20):  # exact enough: u held, fine steps
+            x1 += h * x2 + 0.5 * h * h * u
+            x2 += h * u
+    return out
+
+
+def test_off_policy_iteration_converges_to_riccati_on_a_linear_plant():
+    # With u_tsmc = 0 and no constraint, eq. 19 in least squares is policy iteration for
+    # x' = A x + B u, cost x^T x + u^2: P = [[sqrt3, 1], [1, sqrt3]], u* = -x1 - sqrt3 x2.
+    cfg = LearnerConfig(
+        update="irl", window=60.0, refit_period=2.0, explore_std=0.0, pi_iterations=4, ridge=1e-9
+    )
+    lrn = RadpLearner(
+        cfg,
+        gains=TsmcGains(),
+        bounds=KappaBounds(),
+        dt=0.04,
+        update="irl",
+        cost_on_total=True,
+        constrained=False,
+    )
+    lrn.load_state_dict({"w_c": [0.0] * 6, "w_a": [-1.0, -2.0] + [0.0] * 6})
+    data = _linear_data()
+    for i, s in enumerate(data):
+        lrn.observe(s)
+        if i % 2 == 0:
+            lrn.tick(s.t)
+    w_c, w_a = lrn.w_c, lrn.w_a
+    # V = sqrt3 x1^2 + sqrt3 x2^2 + 2 x1 x2 on the basis [x1^2, x2^2, x1 x2, ...]
+    np.testing.assert_allclose(w_c[:3], [SQRT3, SQRT3, 2.0], rtol=0.05, atol=0.05)
+    np.testing.assert_allclose(w_a[:2], [-1.0, -SQRT3], rtol=0.05, atol=0.05)
+    # Higher-order terms are weakly excited; what matters is the policy over the visited states.
+    from rwbr_learner.bases import actor_basis
+
+    err = [abs(w_a @ actor_basis(s.x1, s.x2) + s.x1 + SQRT3 * s.x2) for s in data]
+    scale = max(abs(s.x1 + SQRT3 * s.x2) for s in data)
+    assert max(err) < 0.05 * scale and abs(lrn.rho) < 0.05
+
+
+@pytest.mark.parametrize("update", ["paper", "irl"])
+def test_weights_stay_bounded_on_case_2(update):
+    cfg = EpisodeConfig(
+        case=2,
+        controller="rs-tsmc",
+        duration=15.0,
+        learner=LearnerConfig(update=update, max_weight_norm=50.0),
+    )
+    res = run_episode(cfg)
+    for key in ("Wc_norm", "Wa_norm"):
+        v = res.learner_series[key]
+        assert np.all(np.isfinite(v)) and v.max() <= 50.0 + 1e-9
+
+
+def test_paper_update_barely_moves_the_weights():
+    # The reproduction notes' finding, kept visible: eqs. 23-24 as printed hardly learn.
+    res = run_episode(
+        EpisodeConfig(
+            case=1, controller="rs-tsmc", duration=20.0, learner=LearnerConfig(update="paper")
+        )
+    )
+    assert res.learner_series["Wa_norm"][-1] < 1e-2
+
+
+samples = st.builds(
+    ControlSample,
+    t=st.floats(0, 100),
+    x1=st.floats(-1.5, 1.5),
+    x2=st.floats(-20, 20),
+    s=st.floats(-20, 20),
+    zeta1=st.floats(-20, 20),
+    zeta2=st.floats(-20, 20),
+    u_tsmc=st.floats(-50, 50),
+    u_adp=st.floats(-50, 50),
+    u=st.floats(-50, 50),
+)
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    data=st.lists(samples, min_size=1, max_size=40),
+    mode=st.sampled_from(["rs-tsmc", "r-tsmc", "s-tsmc"]),
+)
+def test_every_learner_output_is_inside_K(data, mode):
+    bounds = KappaBounds()
+    lrn = make_learner(mode, LearnerConfig(warmup=0.0, refit_period=0.04))
+    t = 0.0
+    for s in sorted(data, key=lambda x: x.t):
+        lrn.observe(s)
+        t = max(t, s.t)
+        out = lrn.tick(t)
+        assert bounds.contains(out.kappa)
+
+
+def test_nan_samples_are_rejected_and_counted():
+    lrn = make_learner("rs-tsmc")
+    good = ControlSample(0.0, 0.1, 0.0, 0.3, 0.3, 0.3, -1.0, 0.0, -1.0)
+    bad = ControlSample(0.02, math.nan, 0.0, 0.3, 0.3, 0.3, -1.0, 0.0, -1.0)
+    old = ControlSample(-1.0, 0.1, 0.0, 0.3, 0.3, 0.3, -1.0, 0.0, -1.0)
+    assert lrn.observe(good) and not lrn.observe(bad) and not lrn.observe(old)
+    assert lrn.tick(0.04).telemetry["samples_rejected"] == 2.0
+
+
+@given(u=st.floats(-100, 100), s=st.floats(-10, 10))
+def test_kappa_mapping_reproduces_u_adp_inside_the_interval(u, s):
+    b = KappaBounds()
+    z2 = math.copysign(abs(s) ** (17 / 19), s)
+    k = kappa_from_u_adp(u, s, z2, b.k_min, b.k_max)
+    assert b.contains(k)
+    lo, hi = u_adp_interval(s, z2, b.k_min, b.k_max)
+    achieved = -(k[0] * s + k[1] * z2)
+    assert achieved == pytest.approx(min(hi, max(lo, u)), abs=1e-9)
+
+
+def test_bad_learner_settings_are_refused():
+    with pytest.raises(ValueError, match="update"):
+        LearnerConfig(update="magic")
+    with pytest.raises(ValueError, match="window"):
+        LearnerConfig(window=-1.0)
+    with pytest.raises(ValueError, match="mode"):
+        make_learner("pid")
+    lrn = make_learner("rs-tsmc")
+    with pytest.raises(ValueError, match="outside K"):
+        lrn.load_state_dict({"theta": [2.0, 3.0, 0.1, 0.2]})
