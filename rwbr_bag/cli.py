@@ -49,6 +49,7 @@ def _replay(args: argparse.Namespace) -> int:
             clock_hz=args.clock,
             wait_subscribers_s=args.wait_for_subscribers,
             delay_s=args.delay,
+            nice=args.nice,
         )
     )
     print(format_stats(stats))
@@ -118,6 +119,13 @@ def register(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[ty
         help="wait up to S seconds until every replayed topic has a subscriber",
     )
     replay.add_argument("--delay", type=float, default=0.0, help="sleep S seconds before playing")
+    replay.add_argument(
+        "--nice",
+        type=int,
+        default=0,
+        help="add this to the process niceness (e.g. -10, needs privileges): steadier timing "
+        "on a busy host",
+    )
     replay.add_argument(
         "--offline-learner",
         action="store_true",

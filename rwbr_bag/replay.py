@@ -12,8 +12,13 @@ the recorded one on an idle host. Publishers use the QoS the bag recorded
 
 from __future__ import annotations
 
+import gc
 import importlib
+import os
+import queue
 import signal
+import sys
+import threading
 import time
 from collections.abc import Iterator
 from dataclasses import dataclass, field
@@ -25,7 +30,8 @@ from msg_defs.qos import to_rclpy
 from rwbr_bag.reader import BagMessage, ChannelInfo, channels, iter_messages
 from rwbr_bag.topics import match_names
 
-BUSY_WAIT_S = 0.002
+BUSY_WAIT_S = 0.0003  # time.sleep overshoots ~0.1 ms here; spin only the last bit
+PREFETCH = 20_000
 
 
 @dataclass
@@ -41,6 +47,7 @@ class ReplayOptions:
     clock_hz: float = 0.0  # 0 = do not publish /clock
     wait_subscribers_s: float = 0.0  # wait up to this long for every topic to have a subscriber
     delay_s: float = 0.0
+    nice: int = 0  # change the process niceness (negative needs privileges) for steadier timing
 
 
 @dataclass
@@ -51,6 +58,7 @@ class ReplayStats:
     clock_published: int = 0
     loops: int = 0
     lateness_s: list[float] = field(default_factory=list)  # actual minus planned send time
+    publish_s: list[float] = field(default_factory=list)  # time spent in Publisher.publish
 
     @property
     def total(self) -> int:
@@ -83,6 +91,39 @@ def qos_from_dict(d: dict[str, Any] | None, fallback_topic: str) -> Any:
         if t.name == fallback_topic:
             return to_rclpy(t.qos)
     return to_rclpy(QosSpec())
+
+
+def prefetch(source: Iterator[BagMessage], ahead: int = PREFETCH) -> Iterator[BagMessage]:
+    """Read ``source`` in a background thread, up to ``ahead`` messages in advance.
+
+    Reading and zstd decompression then never delay a send; waits until the buffer is full (or
+    the source exhausted) before yielding the first message.
+    """
+    buf: queue.Queue[BagMessage | None] = queue.Queue(maxsize=ahead)
+    filled = threading.Event()
+    failure: list[BaseException] = []
+
+    def fill() -> None:
+        try:
+            for m in source:
+                buf.put(m)
+                if buf.full():
+                    filled.set()
+        except BaseException as exc:  # re-raised in the consumer
+            failure.append(exc)
+        finally:
+            filled.set()
+            buf.put(None)
+
+    threading.Thread(target=fill, name="replay-prefetch", daemon=True).start()
+    filled.wait()
+    while True:
+        m = buf.get()
+        if m is None:
+            if failure:
+                raise failure[0]
+            return
+        yield m
 
 
 def _sleep_until(target: float) -> None:
@@ -129,6 +170,11 @@ def run_replay(opts: ReplayOptions) -> ReplayStats:
 
     signal.signal(signal.SIGINT, on_signal)
     signal.signal(signal.SIGTERM, on_signal)
+    if opts.nice:
+        try:
+            os.nice(opts.nice)
+        except OSError as exc:
+            print(f"replay: cannot change niceness by {opts.nice}: {exc}", file=sys.stderr)
     bag = Path(opts.bag)
     chans = channels(bag)
     names = selected_topics(chans, opts)
@@ -168,10 +214,14 @@ def run_replay(opts: ReplayOptions) -> ReplayStats:
         rate = opts.rate if opts.rate > 0 else 1.0
         clock_period = 1.0 / opts.clock_hz if opts.clock_hz > 0 else 0.0
         while not stop["flag"]:
-            msgs: Iterator[BagMessage] = iter_messages(bag, names, start_ns, end_ns)
+            msgs = prefetch(iter_messages(bag, names, start_ns, end_ns))
+            gc.collect()
             t0: float | None = None
             bag_t0 = 0
             next_clock = 0.0
+            gc.disable()  # no collector pause between a wait and its send
+            switch = sys.getswitchinterval()
+            sys.setswitchinterval(0.0005)  # the prefetch thread yields the GIL quickly
             for m in msgs:
                 if stop["flag"]:
                     break
@@ -186,9 +236,14 @@ def run_replay(opts: ReplayOptions) -> ReplayStats:
                     stats.clock_published += 1
                     next_clock += clock_period
                 _sleep_until(target)
+                woke = time.monotonic()
                 pubs[m.topic].publish(m.data)
-                stats.lateness_s.append(time.monotonic() - target)
+                done = time.monotonic()
+                stats.lateness_s.append(done - target)
+                stats.publish_s.append(done - woke)
                 stats.published[m.topic] += 1
+            gc.enable()
+            sys.setswitchinterval(switch)
             stats.loops += 1
             if not opts.loop or t0 is None:
                 break
@@ -201,13 +256,22 @@ def run_replay(opts: ReplayOptions) -> ReplayStats:
     return stats
 
 
+def _p99(xs: list[float]) -> float:
+    s = sorted(xs)
+    return s[min(len(s) - 1, int(0.99 * len(s)))] if s else 0.0
+
+
 def format_stats(stats: ReplayStats) -> str:
     """One summary line plus per-topic counts."""
     late = sorted(stats.lateness_s)
     p99 = late[min(len(late) - 1, int(0.99 * len(late)))] * 1e3 if late else 0.0
+    worst = max(range(len(stats.lateness_s)), key=stats.lateness_s.__getitem__, default=0)
+    late_max = stats.lateness_s[worst] * 1e3 if stats.lateness_s else 0.0
     lines = [
         f"replayed {stats.total} messages in {stats.loops} pass(es), send lateness p99 "
-        f"{p99:.3f} ms" + (f", {stats.clock_published} /clock" if stats.clock_published else "")
+        f"{p99:.3f} ms, max {late_max:.3f} ms (message {worst}); publish() p99 "
+        f"{_p99(stats.publish_s) * 1e3:.3f} ms"
+        + (f", {stats.clock_published} /clock" if stats.clock_published else "")
     ]
     lines += [f"  {name}: {n}" for name, n in stats.published.items()]
     return "\n".join(lines)

@@ -209,7 +209,7 @@ def _replay_once(recorded: Any, tmp: Path) -> tuple[float, dict[str, list[list[A
     )
     for t in topics:
         ros.probe.wait_for_subscribers(t)
-    res = _rwbr(ros.env, "replay", str(bag), "--wait-for-subscribers", "10")
+    res = _rwbr(ros.env, "replay", str(bag), "--wait-for-subscribers", "10", "--nice", "-10")
     assert res.returncode == 0, res.stdout + res.stderr
     assert sub.wait(timeout=60) == 0, sub.output()
     got: dict[str, list[list[Any]]] = json.loads(out.read_text())
@@ -224,15 +224,25 @@ def _replay_once(recorded: Any, tmp: Path) -> tuple[float, dict[str, list[list[A
             assert g[2] in ok, f"{t} message {i}: {g[3]} bytes received, {len(data)} recorded"
     # spacing: receive-time gaps at the subscriber vs log-time gaps in the bag
     index = dict.fromkeys(topics, 0)
-    recv = []
+    recv, sent = [], []
     for m in msgs:
         recv.append(got[m.topic][index[m.topic]][0])
+        sent.append(got[m.topic][index[m.topic]][1])
         index[m.topic] += 1
     errors = sorted(
         abs((recv[k] - recv[k - 1]) - (msgs[k].log_time_ns - msgs[k - 1].log_time_ns)) * 1e-9
         for k in range(1, len(msgs))
     )
-    return errors[int(0.99 * (len(errors) - 1))], got
+    send_errors = sorted(
+        abs((sent[k] - sent[k - 1]) - (msgs[k].log_time_ns - msgs[k - 1].log_time_ns)) * 1e-9
+        for k in range(1, len(msgs))
+    )
+    p99 = errors[int(0.99 * (len(errors) - 1))]
+    print(
+        f"replay spacing error p99: {p99 * 1e3:.3f} ms at the subscriber, "
+        f"{send_errors[int(0.99 * (len(errors) - 1))] * 1e3:.3f} ms at the sender; {res.stdout}"
+    )
+    return p99, got
 
 
 def test_replay_reproduces_messages_and_timing(recorded: Any, tmp_path: Path) -> None:
