@@ -132,6 +132,14 @@ def register(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[ty
         help="no ROS: feed the bag's controller telemetry to the learner core and compare its "
         "corrections with the recorded /rwbr/learner/kappa",
     )
+    replay.add_argument("--mode", default=None, help="offline learner: controller mode")
+    replay.add_argument("--learner-hz", type=float, default=None, help="offline learner rate")
+    replay.add_argument(
+        "--learner-params", type=Path, default=None, help="offline learner: radp_learner YAML"
+    )
+    replay.add_argument(
+        "--tolerance", type=float, default=1e-6, help="offline learner: max |kappa difference|"
+    )
     replay.set_defaults(func=_replay)
 
     plot = subparsers.add_parser("plot", help="Fig. 5-8 style PNGs from one or several bags")

@@ -1,0 +1,174 @@
+"""``rwbr replay BAG --offline-learner``: rerun the learner core on a bag, no ROS.
+
+Feeds every recorded controller telemetry sample (``/rwbr/control/telemetry``, fields of
+``msg_defs.fields.CONTROL_FIELDS``) to a learner core built by ``rwbr_learner.factory``
+(``observe`` each sample, ``tick`` on the learner grid of period ``1/learner_hz`` of the
+telemetry time ``t``, as ``radp_learner`` does with ``trigger: samples``), and compares the gain
+corrections it returns with the ones recorded on ``/rwbr/learner/kappa``, matched by stamp (a
+kappa is stamped with the stamp of the telemetry it was computed from).
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from msg_defs import CONTROL_TELEMETRY, GAIN_CORRECTION
+from rwbr_bag.reader import Decoder, iter_messages
+
+
+@dataclass
+class KappaRecord:
+    """One gain correction with the stamp of the telemetry it answers."""
+
+    stamp_ns: int
+    d_alpha1: float
+    d_beta1: float
+
+
+@dataclass
+class OfflineResult:
+    """Outcome of one offline run."""
+
+    samples: int = 0
+    produced: list[KappaRecord] = field(default_factory=list)
+    recorded: list[KappaRecord] = field(default_factory=list)
+    matched: int = 0
+    max_abs_diff: float = 0.0
+    missing: int = 0  # recorded stamps the offline learner produced nothing for
+    tolerance: float = 1e-6
+
+    @property
+    def reproduced(self) -> bool:
+        return bool(self.recorded) and self.missing == 0 and self.max_abs_diff <= self.tolerance
+
+    def summary(self) -> str:
+        verdict = "REPRODUCED" if self.reproduced else "NOT reproduced"
+        return (
+            f"offline learner: {self.samples} telemetry samples, {len(self.produced)} corrections "
+            f"computed, {len(self.recorded)} recorded; {self.matched} matched by stamp, "
+            f"{self.missing} recorded without an offline counterpart, max |diff| "
+            f"{self.max_abs_diff:.3g} (tolerance {self.tolerance:g}): {verdict}"
+        )
+
+
+def _flatten(d: dict[str, Any], prefix: str = "") -> dict[str, Any]:
+    out: dict[str, Any] = {}
+    for k, v in d.items():
+        key = f"{prefix}{k}"
+        if isinstance(v, dict):
+            out.update(_flatten(v, key + "."))
+        else:
+            out[key] = v
+    return out
+
+
+def learner_config(params_file: Path | None, overrides: dict[str, Any]) -> dict[str, Any]:
+    """The radp_learner configuration: defaults, then the node's YAML file, then overrides."""
+    from rwbr_tools.ros_params import LEARNER_SCHEMA
+
+    values: dict[str, Any] = {}
+    if params_file is not None:
+        import yaml
+
+        doc = yaml.safe_load(params_file.read_text()) or {}
+        node = doc.get(LEARNER_SCHEMA.node, doc)
+        values.update(_flatten(node.get("ros__parameters", node)))
+    values.update(overrides)
+    known = LEARNER_SCHEMA.defaults()
+    return LEARNER_SCHEMA.build({k: v for k, v in values.items() if k in known})
+
+
+def run_offline(
+    bag: str | Path,
+    params_file: Path | None = None,
+    overrides: dict[str, Any] | None = None,
+    tolerance: float = 1e-6,
+) -> OfflineResult:
+    """Replay the bag's telemetry through a fresh learner core; compare with recorded kappa."""
+    from rwbr_learner.base import ControlSample
+    from rwbr_learner.factory import make_learner
+
+    cfg = learner_config(params_file, overrides or {})
+    learner = make_learner(
+        cfg["mode"],
+        cfg["learner"],
+        gains=cfg["gains"],
+        bounds=cfg["bounds"],
+        q_diag=cfg["q_diag"],
+        r=cfg["r"],
+        learner_dt=1.0 / cfg["learner_hz"],
+        nominal=cfg["nominal"],
+    )
+    period = 1.0 / cfg["learner_hz"]
+    bounds = cfg["bounds"]
+    dec = Decoder(bag)
+    res = OfflineResult(tolerance=tolerance)
+    last_t = -math.inf
+    next_t: float | None = None
+    for m in iter_messages(bag, [CONTROL_TELEMETRY.name, GAIN_CORRECTION.name]):
+        msg = dec.decode(m)
+        stamp = int(msg.header.stamp.sec) * 1_000_000_000 + int(msg.header.stamp.nanosec)
+        if m.topic == GAIN_CORRECTION.name:
+            res.recorded.append(KappaRecord(stamp, float(msg.vector.x), float(msg.vector.y)))
+            continue
+        v = {str(n): float(x) for n, x in zip(msg.name, msg.position, strict=False)}
+        try:
+            sample = ControlSample(
+                v["t"], v["x1"], v["x2"], v["s"], v["zeta1"], v["zeta2"], v["u_tsmc"],
+                v["u_adp"], v["u"], v["d_alpha1"], v["d_beta1"], v["kappa_valid"] > 0.5,
+            )  # fmt: skip
+        except KeyError:
+            continue
+        if sample.t == last_t:
+            continue  # re-sent sample
+        if sample.t < last_t:
+            if sample.t > last_t - 1.0:
+                continue  # out of order
+            next_t = None  # the controller restarted
+        learner.observe(sample)
+        res.samples += 1
+        last_t = sample.t
+        if next_t is None:
+            next_t = math.ceil(sample.t / period - 1e-6) * period
+        if sample.t >= next_t - 1e-6:
+            next_t += period
+            if sample.t - next_t > period:
+                next_t = math.ceil(sample.t / period + 1e-6) * period
+            out = learner.tick(sample.t)
+            kappa = (float(out.kappa[0]), float(out.kappa[1]))
+            if bounds.contains(kappa):
+                res.produced.append(KappaRecord(stamp, *kappa))
+    produced = {k.stamp_ns: k for k in res.produced}
+    for rec in res.recorded:
+        mine = produced.get(rec.stamp_ns)
+        if mine is None:
+            res.missing += 1
+            continue
+        res.matched += 1
+        diff = max(abs(mine.d_alpha1 - rec.d_alpha1), abs(mine.d_beta1 - rec.d_beta1))
+        res.max_abs_diff = max(res.max_abs_diff, diff)
+    return res
+
+
+def main_offline(args: argparse.Namespace) -> int:
+    """CLI entry: print the comparison; exit 0 if the recorded corrections are reproduced."""
+    overrides: dict[str, Any] = {}
+    if getattr(args, "mode", None):
+        overrides["mode"] = args.mode
+    if getattr(args, "learner_hz", None):
+        overrides["learner_hz"] = args.learner_hz
+    res = run_offline(
+        args.bag,
+        getattr(args, "learner_params", None),
+        overrides,
+        getattr(args, "tolerance", 1e-6),
+    )
+    print(res.summary())
+    if not res.recorded:
+        print(f"no {GAIN_CORRECTION.name} in the bag: nothing to compare")
+        return 2
+    return 0 if res.reproduced else 1
