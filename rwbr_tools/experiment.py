@@ -121,6 +121,8 @@ def format_table(rows: list[TableRow]) -> str:
         if r.kappa is not None:
             name = f"{name} ({r.kappa[0]:+.1f},{r.kappa[1]:+.1f})"
         imp = "" if r.controller == "tsmc" else f"{r.improvement_pct:+7.2f}%"
+        if r.fell:
+            imp = "fell"  # a V_c up to a fall is not comparable
         pv = "" if r.paper_V_c is None else f"{r.paper_V_c:.2f}"
         pi = "" if r.paper_improvement_pct is None else f"{r.paper_improvement_pct:+.2f}%"
         lines.append(
@@ -130,6 +132,6 @@ def format_table(rows: list[TableRow]) -> str:
     lines.append(
         "vs TSMC = 1 - V_c / V_c(TSMC) on the same settings. Paper columns: Table II of "
         "the paper (its Simscape model), for reference only; a run that fell has a V_c "
-        "up to the fall."
+        "up to the fall and no improvement."
     )
     return "\n".join(lines)
