@@ -8,9 +8,10 @@ radp_learner:
       explore_std: 0.3
       explore_until: 20.0
       window: 10.0
-      refit_every: 25
+      refit_period: 1.0
       pi_iterations: 3
       warmup: 2.0
+      tail: 2.0
       env_tau: 0.2
       switch_margin: 0.01
       safety_x1:

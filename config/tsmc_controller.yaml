@@ -25,6 +25,7 @@ tsmc_controller:
       g: 9.81
     mode: rs-tsmc
     control_hz: 50.0
+    grid_tolerance: 0.002
     state_timeout: 0.05
     max_abs_phi: 3.141592653589793
     q_diag:

@@ -26,11 +26,15 @@ def _fmt(v: object) -> str:
 
 
 def status_msg(
-    name: str, level: int, message: str, values: Mapping[str, object], hardware_id: str = "rwbr"
+    name: str,
+    level: int | bytes,
+    message: str,
+    values: Mapping[str, object],
+    hardware_id: str = "rwbr",
 ) -> DiagnosticStatus:
     """One DiagnosticStatus; ``level`` is OK, WARN, ERROR or STALE."""
     st = DiagnosticStatus()
-    st.level = bytes([level]) if isinstance(st.level, bytes) else level
+    st.level = level if isinstance(level, bytes) else bytes([level])
     st.name = name
     st.message = message
     st.hardware_id = hardware_id

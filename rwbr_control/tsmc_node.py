@@ -49,7 +49,7 @@ from rwbr_tools.loop_stats import LoopStats
 from rwbr_tools.ros_node import create_diagnostics, monotonic, run_node
 from rwbr_tools.ros_params import CONTROLLER_SCHEMA, BoundParams
 
-FROZEN = ("control_hz", "executor", "diagnostics_hz")
+FROZEN = ("control_hz", "grid_tolerance", "executor", "diagnostics_hz")
 
 
 class ControllerNode(Node):
@@ -62,7 +62,7 @@ class ControllerNode(Node):
         self.ctrl = Tsmc(cfg["gains"], cfg["nominal"], cfg["bounds"])
         self.period_ns = round(1e9 / cfg["control_hz"])
         self.period_s = self.period_ns * 1e-9
-        self.tol_ns = self.period_ns // 4
+        self.tol_ns = min(self.period_ns // 4, round(cfg["grid_tolerance"] * 1e9))
         self.sim_time = bool(self.get_parameter("use_sim_time").value)
         self.next_ns: int | None = None
         self.t0_ns: int | None = None
@@ -93,8 +93,9 @@ class ControllerNode(Node):
     # --- parameters ---------------------------------------------------------------------------
 
     def _on_params(self, cfg: dict[str, Any], changed: set[str]) -> None:
-        if changed & {k for k in self.params.values if k.split(".")[0] in ("gains", "bounds",
-                                                                           "nominal")}:
+        if changed & {
+            k for k in self.params.values if k.split(".")[0] in ("gains", "bounds", "nominal")
+        }:
             clamped = self.ctrl.kappa_clamped
             self.ctrl = Tsmc(cfg["gains"], cfg["nominal"], cfg["bounds"])
             self.ctrl.kappa_clamped = clamped
@@ -182,12 +183,24 @@ class ControllerNode(Node):
         self.valid_ticks += valid
         rej_k = self.counts["kappa_rejected"]
         values = {
-            "t": (stamp - self.t0_ns) * 1e-9, "x1": out.x1, "x2": out.x2, "s": out.s,
-            "zeta1": out.zeta1, "zeta2": out.zeta2, "u_tsmc": out.u_tsmc, "u_adp": out.u_adp,
-            "u": out.u, "tau": out.tau, "d_alpha1": out.kappa[0], "d_beta1": out.kappa[1],
-            "kappa_valid": float(valid), "V_c": self.v_c, "rejected_kappa": float(rej_k),
+            "t": (stamp - self.t0_ns) * 1e-9,
+            "x1": out.x1,
+            "x2": out.x2,
+            "s": out.s,
+            "zeta1": out.zeta1,
+            "zeta2": out.zeta2,
+            "u_tsmc": out.u_tsmc,
+            "u_adp": out.u_adp,
+            "u": out.u,
+            "tau": out.tau,
+            "d_alpha1": out.kappa[0],
+            "d_beta1": out.kappa[1],
+            "kappa_valid": float(valid),
+            "V_c": self.v_c,
+            "rejected_kappa": float(rej_k),
             "rejected_state": float(self.counts["state_rejected"]),
-            "mode": float(mode_index(cfg["mode"])), "V_c_effort": self.v_eff,
+            "mode": float(mode_index(cfg["mode"])),
+            "V_c_effort": self.v_eff,
         }
         cmd = effort_cmd_msg(stamp, out.tau)
         tel = named_vector_msg(stamp, CONTROL_FIELDS, values)
@@ -206,17 +219,21 @@ class ControllerNode(Node):
     def _watchdog(self) -> None:
         now = self.get_clock().now().nanoseconds
         latest = self.latest
-        if latest is None or (now - latest.stamp_ns) * 1e-9 > self.params.config["state_timeout"]:
-            if latest is not None or now > 0:
-                self.counts["state_stale"] += 1
+        timeout = self.params.config["state_timeout"]
+        stale = latest is None or (now - latest.stamp_ns) * 1e-9 > timeout
+        if stale and (latest is not None or now > 0):
+            self.counts["state_stale"] += 1
 
     # --- diagnostics ----------------------------------------------------------------------------
 
     def _diagnostics(self) -> list[Any]:
         values: dict[str, object] = {
-            "mode": self.params.config["mode"], "ticks": self.ticks, "V_c": self.v_c,
+            "mode": self.params.config["mode"],
+            "ticks": self.ticks,
+            "V_c": self.v_c,
             "kappa_valid_fraction": self.valid_ticks / self.ticks if self.ticks else math.nan,
-            "kappa_clamped": self.ctrl.kappa_clamped, "sim_time": self.sim_time,
+            "kappa_clamped": self.ctrl.kappa_clamped,
+            "sim_time": self.sim_time,
         }
         values.update(self.stats.summary())
         values["ticks"] = self.ticks

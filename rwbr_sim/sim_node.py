@@ -26,10 +26,10 @@ from collections import Counter
 from collections.abc import Sequence
 from typing import Any
 
+from geometry_msgs.msg import Vector3Stamped
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import Imu, JointState
-from geometry_msgs.msg import Vector3Stamped
 
 from msg_defs import CLOCK, GAIN_CORRECTION, IMU, SIM_TELEMETRY, WHEEL_EFFORT_CMD, WHEEL_STATE
 from msg_defs.conversions import (
@@ -52,8 +52,17 @@ from rwbr_tools.ros_params import SIM_SCHEMA, BoundParams
 RESEND_S = 0.02
 #: Settings that define the time base; they are read at start only.
 FROZEN = (
-    "rate_hz", "telemetry_hz", "publish_clock", "speed", "lockstep_period",
-    "lockstep_learner_period", "phi0", "phi_dot0", "max_step", "q_diag", "executor",
+    "rate_hz",
+    "telemetry_hz",
+    "publish_clock",
+    "speed",
+    "lockstep_period",
+    "lockstep_learner_period",
+    "phi0",
+    "phi_dot0",
+    "max_step",
+    "q_diag",
+    "executor",
     "diagnostics_hz",
 )
 
@@ -68,8 +77,13 @@ class SimNode(Node):
         self.step_ns = round(1e9 / cfg["rate_hz"])
         self.dt = self.step_ns * 1e-9
         self.plant = RwbrPlant(
-            cfg["plant"], cfg["disturbance"], PlantState(cfg["phi0"], cfg["phi_dot0"]),
-            cfg["limits"], cfg["max_step"], cfg["fall_angle"], cfg["q_diag"],
+            cfg["plant"],
+            cfg["disturbance"],
+            PlantState(cfg["phi0"], cfg["phi_dot0"]),
+            cfg["limits"],
+            cfg["max_step"],
+            cfg["fall_angle"],
+            cfg["q_diag"],
         )
         self.sim_time = bool(cfg["publish_clock"])
         self.k = 0
@@ -96,7 +110,9 @@ class SimNode(Node):
 
         qos = to_rclpy(IMU.qos)
         self.pub_imu = self.create_publisher(Imu, IMU.name, qos)
-        self.pub_wheel = self.create_publisher(JointState, WHEEL_STATE.name, to_rclpy(WHEEL_STATE.qos))
+        self.pub_wheel = self.create_publisher(
+            JointState, WHEEL_STATE.name, to_rclpy(WHEEL_STATE.qos)
+        )
         self.pub_tel = self.create_publisher(
             JointState, SIM_TELEMETRY.name, to_rclpy(SIM_TELEMETRY.qos)
         )
@@ -108,7 +124,9 @@ class SimNode(Node):
         )
         if self.learn_ns > 0:
             self.create_subscription(
-                Vector3Stamped, GAIN_CORRECTION.name, self._on_kappa,
+                Vector3Stamped,
+                GAIN_CORRECTION.name,
+                self._on_kappa,
                 to_rclpy(GAIN_CORRECTION.qos),
             )
         create_diagnostics(self, 1.0 / cfg["diagnostics_hz"], self._diagnostics)
@@ -210,10 +228,18 @@ class SimNode(Node):
             d = self.plant.disturbance
             t = self.k * self.dt
             values = {
-                "t": t, "phi": st.phi, "phi_dot": st.phi_dot, "theta": st.theta,
-                "theta_dot": st.theta_dot, "tau_cmd": tau, "tau_applied": self.tau_applied,
-                "d1": float(d.d1(t)), "d2": float(d.d2(t)), "fell": float(self.plant.fell),
-                "cmd_stale": float(stale), "cmd_rejected": float(self.counts["cmd_rejected"]),
+                "t": t,
+                "phi": st.phi,
+                "phi_dot": st.phi_dot,
+                "theta": st.theta,
+                "theta_dot": st.theta_dot,
+                "tau_cmd": tau,
+                "tau_applied": self.tau_applied,
+                "d1": float(d.d1(t)),
+                "d2": float(d.d2(t)),
+                "fell": float(self.plant.fell),
+                "cmd_stale": float(stale),
+                "cmd_rejected": float(self.counts["cmd_rejected"]),
                 "V_c_state": self.v_state,
             }
             self.pub_tel.publish(named_vector_msg(stamp, SIM_FIELDS, values))
@@ -229,7 +255,9 @@ class SimNode(Node):
         t = self.k * self.step_ns
         need_cmd = self.ctrl_ns > 0 and t % self.ctrl_ns == 0 and self.cmd_stamp < t
         need_kappa = (
-            self.learn_ns > 0 and self.learner_present and t % self.learn_ns == 0
+            self.learn_ns > 0
+            and self.learner_present
+            and t % self.learn_ns == 0
             and self.kappa_stamp < t
         )
         if not (need_cmd or need_kappa):
@@ -283,9 +311,12 @@ class SimNode(Node):
         t = self.k * self.dt
         wall = monotonic() - self._wall0
         values: dict[str, object] = {
-            "t": t, "sim_time": self.sim_time, "fell": self.plant.fell,
+            "t": t,
+            "sim_time": self.sim_time,
+            "fell": self.plant.fell,
             "fell_at": self.fell_at if self.fell_at is not None else math.nan,
-            "V_c_state": self.v_state, "finished": self.finished,
+            "V_c_state": self.v_state,
+            "finished": self.finished,
             "learner_present": self.learner_present,
         }
         values.update(self.stats.summary())

@@ -18,8 +18,13 @@ from rwbr_tools.ros_params import NodeSchema
 
 def help_text(schema: NodeSchema, doc: str) -> str:
     """``--help`` text: the module docstring and every parameter with its default."""
-    lines = [doc.strip(), "", f"usage: {schema.node} [--ros-args -p NAME:=VALUE ... "
-             "--params-file FILE.yaml]", "", "parameters (default):"]
+    lines = [
+        doc.strip(),
+        "",
+        f"usage: {schema.node} [--ros-args -p NAME:=VALUE ... --params-file FILE.yaml]",
+        "",
+        "parameters (default):",
+    ]
     for key, v in schema.defaults().items():
         lines.append(f"  {key} = {v!r}")
     return "\n".join(lines) + "\n"

@@ -218,8 +218,9 @@ def _fall(v: Any) -> None:
 EXECUTORS = ("events", "single")
 
 _common = {
-    "executor": Scalar("events", "rclpy executor: events (EventsExecutor) or single",
-                       one_of("executor", EXECUTORS)),
+    "executor": Scalar(
+        "events", "rclpy executor: events (EventsExecutor) or single", one_of("executor", EXECUTORS)
+    ),
     "diagnostics_hz": Scalar(1.0, "rate of /diagnostics (wall clock)", positive("diagnostics_hz")),
 }
 
@@ -228,33 +229,51 @@ SIM_SCHEMA = NodeSchema(
     groups={"plant": TRUE_PARAMS, "disturbance": Disturbance(case=1), "limits": ActuatorLimits()},
     skip={"disturbance": ("pulses",)},
     scalars={
-        "rate_hz": Scalar(200.0, "integration and publish rate of Imu/JointState",
-                          positive("rate_hz")),
+        "rate_hz": Scalar(
+            200.0, "integration and publish rate of Imu/JointState", positive("rate_hz")
+        ),
         "telemetry_hz": Scalar(50.0, "rate of the sim telemetry", positive("telemetry_hz")),
-        "cmd_timeout": Scalar(0.1, "s: a command older than this is stale -> zero torque",
-                              positive("cmd_timeout")),
-        "max_abs_tau": Scalar(math.inf, "commands with |tau| above this are rejected",
-                              positive_or_inf("max_abs_tau")),
+        "cmd_timeout": Scalar(
+            0.1, "s: a command older than this is stale -> zero torque", positive("cmd_timeout")
+        ),
+        "max_abs_tau": Scalar(
+            math.inf, "commands with |tau| above this are rejected", positive_or_inf("max_abs_tau")
+        ),
         "phi0": Scalar(0.1, "initial roll angle, rad"),
         "phi_dot0": Scalar(0.0, "initial roll rate, rad/s"),
         "max_step": Scalar(1e-3, "s: RK4 step bound", positive("max_step")),
         "fall_angle": Scalar(math.pi / 3, "rad: |phi| above this is a fall", _fall),
         "q_diag": Scalar((1.0, 1.0), "Q = diag(q1, q2) of the ground-truth state cost", _q_diag),
-        "duration": Scalar(0.0, "s of plant time, then the sim stops (0: run forever)",
-                           non_negative("duration")),
+        "duration": Scalar(
+            0.0, "s of plant time, then the sim stops (0: run forever)", non_negative("duration")
+        ),
         "publish_clock": Scalar(False, "run on sim time: publish /clock, stamp with sim time"),
-        "speed": Scalar(1.0, "sim time / wall time when publish_clock (0: as fast as possible)",
-                        non_negative("speed")),
-        "lockstep_period": Scalar(0.0, "s: control period to wait for a command at (0: off)",
-                                  non_negative("lockstep_period")),
-        "lockstep_learner_period": Scalar(0.0, "s: learner period to wait for kappa at (0: off)",
-                                          non_negative("lockstep_learner_period")),
-        "lockstep_timeout": Scalar(1.0, "wall s to wait for a command before advancing anyway",
-                                   positive("lockstep_timeout")),
-        "kappa_wait_timeout": Scalar(0.2, "wall s to wait for kappa before advancing anyway",
-                                     positive("kappa_wait_timeout")),
-        "start_timeout": Scalar(30.0, "wall s to wait at t = 0 for the other nodes",
-                                positive("start_timeout")),
+        "speed": Scalar(
+            1.0,
+            "sim time / wall time when publish_clock (0: as fast as possible)",
+            non_negative("speed"),
+        ),
+        "lockstep_period": Scalar(
+            0.0,
+            "s: control period to wait for a command at (0: off)",
+            non_negative("lockstep_period"),
+        ),
+        "lockstep_learner_period": Scalar(
+            0.0,
+            "s: learner period to wait for kappa at (0: off)",
+            non_negative("lockstep_learner_period"),
+        ),
+        "lockstep_timeout": Scalar(
+            1.0,
+            "wall s to wait for a command before advancing anyway",
+            positive("lockstep_timeout"),
+        ),
+        "kappa_wait_timeout": Scalar(
+            0.2, "wall s to wait for kappa before advancing anyway", positive("kappa_wait_timeout")
+        ),
+        "start_timeout": Scalar(
+            30.0, "wall s to wait at t = 0 for the other nodes", positive("start_timeout")
+        ),
         **_common,
     },
 )
@@ -265,10 +284,18 @@ CONTROLLER_SCHEMA = NodeSchema(
     scalars={
         "mode": Scalar("rs-tsmc", "controller mode", one_of("mode", MODES)),
         "control_hz": Scalar(50.0, "control rate", positive("control_hz")),
-        "state_timeout": Scalar(0.05, "s: an IMU sample older than this is stale: no command",
-                                positive("state_timeout")),
-        "max_abs_phi": Scalar(math.pi, "rad: IMU roll beyond this is rejected",
-                              positive_or_inf("max_abs_phi")),
+        "grid_tolerance": Scalar(
+            0.002,
+            "s: a sample this early still triggers the step of the next control instant "
+            "(keep it below half the sensor period)",
+            positive("grid_tolerance"),
+        ),
+        "state_timeout": Scalar(
+            0.05, "s: an IMU sample older than this is stale: no command", positive("state_timeout")
+        ),
+        "max_abs_phi": Scalar(
+            math.pi, "rad: IMU roll beyond this is rejected", positive_or_inf("max_abs_phi")
+        ),
         "q_diag": Scalar((1.0, 1.0), "Q = diag(q1, q2) of eq. 11", _q_diag),
         "r": Scalar(1.0, "R of eq. 11", positive("r")),
         **_common,
@@ -286,11 +313,15 @@ LEARNER_SCHEMA = NodeSchema(
     scalars={
         "mode": Scalar("rs-tsmc", "controller mode the learner serves", one_of("mode", MODES)),
         "learner_hz": Scalar(25.0, "learner rate", positive("learner_hz")),
-        "kappa_horizon": Scalar(0.1, "s: validity horizon z of each published kappa",
-                                positive("kappa_horizon")),
-        "trigger": Scalar("samples", "samples: tick on the telemetry of each learner instant; "
-                          "timer: tick on a timer of the node clock",
-                          one_of("trigger", ("samples", "timer"))),
+        "kappa_horizon": Scalar(
+            0.1, "s: validity horizon z of each published kappa", positive("kappa_horizon")
+        ),
+        "trigger": Scalar(
+            "samples",
+            "samples: tick on the telemetry of each learner instant; "
+            "timer: tick on a timer of the node clock",
+            one_of("trigger", ("samples", "timer")),
+        ),
         "q_diag": Scalar((1.0, 1.0), "Q = diag(q1, q2) of eq. 11", _q_diag),
         "r": Scalar(1.0, "R of eq. 11", positive("r")),
         "weights_file": Scalar("", "JSON weights: loaded at start if it exists, saved on exit"),
@@ -308,10 +339,14 @@ HIL_SCHEMA = NodeSchema(
         "robot_port": Scalar(47001, "robot UDP port for torque commands"),
         "listen_host": Scalar("127.0.0.1", "address to receive state packets on"),
         "listen_port": Scalar(47000, "UDP port to receive state packets on"),
-        "state_timeout": Scalar(0.1, "s: a state packet older than this (robot clock) is stale",
-                                positive("state_timeout")),
-        "cmd_timeout": Scalar(0.1, "s: commands older than this are not forwarded",
-                              positive("cmd_timeout")),
+        "state_timeout": Scalar(
+            0.1,
+            "s: a state packet older than this (robot clock) is stale",
+            positive("state_timeout"),
+        ),
+        "cmd_timeout": Scalar(
+            0.1, "s: commands older than this are not forwarded", positive("cmd_timeout")
+        ),
         "poll_hz": Scalar(1000.0, "socket poll rate", positive("poll_hz")),
         **_common,
     },
@@ -351,7 +386,11 @@ class BoundParams:
 
     def _doc(self, key: str) -> str:
         sc = self.schema.scalars.get(key)
-        return sc.description if sc else f"field of {type(self.schema.groups[key.split('.')[0]]).__name__}"
+        return (
+            sc.description
+            if sc
+            else f"field of {type(self.schema.groups[key.split('.')[0]]).__name__}"
+        )
 
     def _on_set(self, params: list[Any]) -> Any:
         from rcl_interfaces.msg import SetParametersResult

@@ -1,0 +1,104 @@
+"""``rwbr up``: start the whole ROS 2 graph for one episode (see rwbr_tools.up)."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from pathlib import Path
+from typing import Any
+
+
+def register(subparsers: Any) -> None:
+    """Add the ``up`` subcommand."""
+    p = subparsers.add_parser(
+        "up",
+        help="run the ROS 2 graph (plant_sim, tsmc_controller, radp_learner[, recorder])",
+        description="Start every node as a separate process, follow the episode with a live "
+        "status line, stop everything at the end or on Ctrl-C.",
+    )
+    p.add_argument("--case", type=int, default=1, choices=(0, 1, 2), help="disturbance case")
+    p.add_argument(
+        "--controller", default="rs-tsmc", choices=("tsmc", "rs-tsmc", "r-tsmc", "s-tsmc")
+    )
+    p.add_argument("--duration", type=float, default=50.0, help="episode length, s (plant time)")
+    p.add_argument(
+        "--speed",
+        type=float,
+        default=1.0,
+        help="sim time / wall time; != 1 runs on sim time in lockstep (0: as fast as possible)",
+    )
+    p.add_argument("--sim-time", action="store_true", help="use sim time even at --speed 1")
+    p.add_argument(
+        "--sim-rate",
+        type=float,
+        default=None,
+        help="plant_sim rate_hz (default: 200 in real time, the control rate on sim time)",
+    )
+    p.add_argument("--record", type=Path, default=None, metavar="DIR", help="record a bag to DIR")
+    p.add_argument("--json", type=Path, default=None, metavar="PATH", help="write the summary")
+    p.add_argument("--domain-id", type=int, default=None, help="ROS_DOMAIN_ID of the graph")
+    p.add_argument(
+        "--params-file",
+        type=Path,
+        action="append",
+        default=[],
+        help="ROS 2 params YAML given to every node (repeatable)",
+    )
+    p.add_argument("--log-dir", type=Path, default=None, help="node logs (default: a tmp dir)")
+    p.add_argument("--no-status", action="store_true", help="no live status line")
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run ``rwbr up``; exit code 0 if the episode completed without a fall."""
+    from rwbr_tools.up import UpOptions, run_up
+
+    try:
+        opts = UpOptions(
+            case=args.case,
+            controller=args.controller,
+            duration=args.duration,
+            speed=args.speed,
+            sim_time=args.sim_time,
+            sim_rate=args.sim_rate,
+            record=args.record,
+            json_path=args.json,
+            domain_id=args.domain_id,
+            status=not args.no_status,
+            log_dir=args.log_dir,
+            params_files=args.params_file,
+        )
+    except ValueError as exc:
+        print(f"rwbr up: {exc}", file=sys.stderr)
+        return 2
+    summary = run_up(opts)
+    brief = {
+        k: summary.get(k)
+        for k in (
+            "case",
+            "controller",
+            "duration",
+            "V_c",
+            "fell",
+            "kappa_valid_fraction",
+            "wall_time_s",
+            "real_time_factor",
+            "completed",
+        )
+    }
+    print(json.dumps(brief, default=str))
+    ok = summary.get("completed") and not summary.get("fell") and not summary.get("interrupted")
+    return 0 if ok and math.isfinite(float(summary.get("V_c", math.nan))) else 1
+
+
+def main(argv: list[str] | None = None) -> int:
+    """``python -m rwbr_tools.up_cli ...`` (the same as ``rwbr up ...``)."""
+    parser = argparse.ArgumentParser(prog="rwbr")
+    register(parser.add_subparsers(dest="command"))
+    return run(parser.parse_args(["up", *(sys.argv[1:] if argv is None else argv)]))
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())
