@@ -1,0 +1,84 @@
+"""Helpers for the node-suite tests (on top of tests/ros_helpers.py): collect messages in the
+test process, spin a probe until a condition holds, run ``rwbr up`` as a subprocess."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+import time
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+from ros_helpers import REPO_ROOT, GraphProbe
+
+
+class Collector:
+    """Subscribe ``topic`` on the probe's node; keep (receive monotonic time, message)."""
+
+    def __init__(self, probe: GraphProbe, msg_type: Any, topic: str, depth: int = 100) -> None:
+        self.items: list[tuple[float, Any]] = []
+        probe.node.create_subscription(msg_type, topic, self._cb, depth)
+
+    def _cb(self, msg: Any) -> None:
+        self.items.append((time.monotonic(), msg))
+
+    def named(self) -> list[tuple[float, dict[str, float]]]:
+        """Named-vector messages as (receive time, {field: value})."""
+        return [
+            (t, {str(n): float(v) for n, v in zip(m.name, m.position, strict=True)})
+            for t, m in self.items
+        ]
+
+
+class Spinner:
+    """An executor for a GraphProbe's context."""
+
+    def __init__(self, probe: GraphProbe) -> None:
+        from rclpy.executors import SingleThreadedExecutor
+
+        self.executor = SingleThreadedExecutor(context=probe.context)
+        self.executor.add_node(probe.node)
+
+    def spin_for(self, seconds: float) -> None:
+        end = time.monotonic() + seconds
+        while time.monotonic() < end:
+            self.executor.spin_once(timeout_sec=0.02)
+
+    def spin_until(self, cond: Callable[[], bool], timeout: float, what: str = "") -> None:
+        end = time.monotonic() + timeout
+        while not cond():
+            if time.monotonic() > end:
+                raise TimeoutError(f"timed out after {timeout:.0f} s waiting for {what or cond}")
+            self.executor.spin_once(timeout_sec=0.02)
+
+    def close(self) -> None:
+        self.executor.shutdown()
+
+
+def run_up(env: dict[str, str], tmp_path: Path, *args: str, timeout: float = 120.0) -> dict:
+    """``python -m rwbr_tools.up_cli ARGS --json F``; the summary object."""
+    out = Path(tmp_path) / "up.json"
+    cmd = [
+        sys.executable,
+        "-m",
+        "rwbr_tools.up_cli",
+        *args,
+        "--json",
+        str(out),
+        "--no-status",
+        "--log-dir",
+        str(Path(tmp_path) / "up_logs"),
+    ]
+    proc = subprocess.run(
+        cmd, env=env, cwd=REPO_ROOT, capture_output=True, text=True, timeout=timeout, check=False
+    )
+    assert out.exists(), f"rwbr up wrote no summary:\n{proc.stdout}\n{proc.stderr}"
+    summary = json.loads(out.read_text())
+    summary["_stdout"], summary["_stderr"], summary["_rc"] = (
+        proc.stdout,
+        proc.stderr,
+        proc.returncode,
+    )
+    return summary
