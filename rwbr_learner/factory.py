@@ -30,6 +30,7 @@ class LearnerConfig:
     warmup: float = 2.0  # s of data before the first policy iteration (adp, irl)
     tail: float = 2.0  # s: adp replay continues past the data with d* held at its recent mean
     env_tau: float = 0.2  # s: time constant of the |s| envelope the adp actor schedules on
+    eval_chunks: int = 2  # adp: learner ticks one policy evaluation is spread over
     switch_margin: float = 0.01  # adp: switch policy only if it is this much (relative) better
     safety_x1: tuple[float, float] = (0.25, 0.45)  # rad: kappa floor rises to 0 over this |x1|
     fall_angle: float = 1.0471975511965976  # rad: replayed |x1| past this costs infinity
@@ -57,6 +58,8 @@ class LearnerConfig:
             v = getattr(self, name)
             if not (math.isfinite(v) and v >= 0):
                 raise ValueError(f"learner {name} must be finite and >= 0, got {v!r}")
+        if self.eval_chunks < 1:
+            raise ValueError(f"learner eval_chunks must be >= 1, got {self.eval_chunks!r}")
         if self.pi_iterations < 1:
             raise ValueError(f"learner pi_iterations must be >= 1, got {self.pi_iterations!r}")
         for name in ("warmup", "tail", "env_tau", "switch_margin", "fall_angle"):

@@ -36,58 +36,91 @@ def schedule_kappa(
     return lo + (hi - lo) * w
 
 
-def replay_cost(
-    x1_0: float,
-    x2_0: float,
-    d_star: np.ndarray,
-    dt: float,
-    every: int,
-    gains: TsmcGains,
-    theta: np.ndarray,
-    env_alpha: float,
-    env_0: float,
-    q_diag: tuple[float, float],
-    r: float,
-    fall_angle: float,
-) -> np.ndarray:
-    """V_c of each candidate (rows of ``theta`` = [lo, hi, e0, e1]) replayed on ``d_star``.
+class ReplayRun:
+    """A replay of ``d_star`` for every candidate (rows of ``theta`` = [lo, hi, e0, e1]) that can
+    be advanced in pieces (:meth:`advance`), so a real-time learner can spread it over ticks.
 
     The kappa of a candidate is recomputed every ``every`` control periods (the learner's rate)
     from the replayed |s| envelope and applied from the next period on, as in the real loop. A
     candidate whose replayed |x1| passes ``fall_angle`` costs infinity.
     """
-    c = theta.shape[0]
-    lo, hi, e0, e1 = theta[:, 0], theta[:, 1], theta[:, 2], theta[:, 3]
-    x1 = np.full(c, float(x1_0))
-    x2 = np.full(c, float(x2_0))
-    env = np.full(c, float(env_0))
-    kap = np.zeros(c)
-    cost = np.zeros(c)
-    g = gains
-    r0 = g.q0 / g.p0
-    r1 = g.q1 / g.p1
-    a0, b0, a1, b1 = g.alpha0, g.beta0, g.alpha1, g.beta1
-    floor = g.x1_floor
-    q1w, q2w = q_diag
-    peak = np.zeros(c)
-    pending = None
-    abs_, maximum, copysign, sqrt = np.abs, np.maximum, np.copysign, np.sqrt
-    for k, d in enumerate(d_star.tolist()):
-        if pending is not None:
-            kap = pending
-            pending = None
-        ax1 = abs_(x1)
-        s = x2 + a0 * x1 + b0 * copysign(ax1**r0, x1)
-        dpow = r0 * maximum(ax1, floor) ** (r0 - 1.0) * x2
-        z2 = copysign(abs_(s) ** r1, s)
-        u = -(a0 * x2 + b0 * dpow) - (a1 + kap) * s - (b1 + kap) * z2
-        if k % every == 0:
-            env = (1.0 - env_alpha) * env + env_alpha * s * s
-            pending = schedule_kappa(sqrt(env), lo, hi, e0, e1)
-        x2n = x2 + dt * (u + d)
-        cost += (q1w * x1 * x1 + q2w * x2 * x2 + r * u * u) * dt
-        x1 = x1 + 0.5 * dt * (x2 + x2n)
-        x2 = x2n
-        peak = maximum(peak, ax1)
-    cost[peak > fall_angle] = np.inf
-    return cost
+
+    def __init__(
+        self,
+        x1_0: float,
+        x2_0: float,
+        d_star: np.ndarray,
+        dt: float,
+        every: int,
+        gains: TsmcGains,
+        theta: np.ndarray,
+        env_alpha: float,
+        env_0: float,
+        q_diag: tuple[float, float],
+        r: float,
+        fall_angle: float,
+    ) -> None:
+        c = theta.shape[0]
+        self.theta = theta
+        self.d = d_star.tolist()
+        self.dt, self.every, self.gains = dt, every, gains
+        self.env_alpha, self.q_diag, self.r, self.fall_angle = env_alpha, q_diag, r, fall_angle
+        self.x1 = np.full(c, float(x1_0))
+        self.x2 = np.full(c, float(x2_0))
+        self.env = np.full(c, float(env_0))
+        self.kap = np.zeros(c)
+        self.cost = np.zeros(c)
+        self.peak = np.zeros(c)
+        self.pending: np.ndarray | None = None
+        self.k = 0
+
+    @property
+    def done(self) -> bool:
+        """True once every sample of ``d_star`` has been replayed."""
+        return self.k >= len(self.d)
+
+    def costs(self) -> np.ndarray:
+        """V_c of every candidate (infinity for one that fell); call when :attr:`done`."""
+        out = self.cost.copy()
+        out[self.peak > self.fall_angle] = np.inf
+        return out
+
+    def advance(self, steps: int) -> None:
+        """Replay the next ``steps`` control periods."""
+        lo, hi, e0, e1 = (self.theta[:, i] for i in range(4))
+        g = self.gains
+        r0, r1 = g.q0 / g.p0, g.q1 / g.p1
+        a0, b0, a1, b1 = g.alpha0, g.beta0, g.alpha1, g.beta1
+        floor, dt, every, ea, r = g.x1_floor, self.dt, self.every, self.env_alpha, self.r
+        q1w, q2w = self.q_diag
+        x1, x2, env, kap, cost, peak = self.x1, self.x2, self.env, self.kap, self.cost, self.peak
+        pending = self.pending
+        abs_, maximum, copysign, sqrt = np.abs, np.maximum, np.copysign, np.sqrt
+        end = min(len(self.d), self.k + steps)
+        for k in range(self.k, end):
+            if pending is not None:
+                kap = pending
+                pending = None
+            ax1 = abs_(x1)
+            s = x2 + a0 * x1 + b0 * copysign(ax1**r0, x1)
+            dpow = r0 * maximum(ax1, floor) ** (r0 - 1.0) * x2
+            z2 = copysign(abs_(s) ** r1, s)
+            u = -(a0 * x2 + b0 * dpow) - (a1 + kap) * s - (b1 + kap) * z2
+            if k % every == 0:
+                env = (1.0 - ea) * env + ea * s * s
+                pending = schedule_kappa(sqrt(env), lo, hi, e0, e1)
+            x2n = x2 + dt * (u + self.d[k])
+            cost = cost + (q1w * x1 * x1 + q2w * x2 * x2 + r * u * u) * dt
+            x1 = x1 + 0.5 * dt * (x2 + x2n)
+            x2 = x2n
+            peak = maximum(peak, ax1)
+        self.x1, self.x2, self.env, self.kap, self.cost, self.peak = x1, x2, env, kap, cost, peak
+        self.pending = pending
+        self.k = end
+
+
+def replay_cost(*args: object) -> np.ndarray:
+    """V_c of each candidate replayed on ``d_star`` in one go (arguments of :class:`ReplayRun`)."""
+    run = ReplayRun(*args)  # type: ignore[arg-type]
+    run.advance(len(run.d))
+    return run.costs()

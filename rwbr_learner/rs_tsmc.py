@@ -35,7 +35,7 @@ from rwbr_control.tsmc import KappaBounds, TsmcGains
 from rwbr_learner.base import ControlSample, LearnerOutput
 from rwbr_learner.bases import critic_basis
 from rwbr_learner.factory import LearnerConfig
-from rwbr_learner.replay import replay_cost, schedule_kappa
+from rwbr_learner.replay import ReplayRun, schedule_kappa
 
 #: Breakpoints (e0, e1) of the actor's schedule on the |s| envelope.
 BREAKPOINTS: tuple[tuple[float, float], ...] = ((0.05, 0.3), (0.2, 0.8), (0.6, 1.6), (1.2, 2.5))
@@ -88,6 +88,9 @@ class ReplayPolicyIteration:
         self.iteration = 0
         self.ticks = 0
         self.last_refit = -math.inf
+        self._job: ReplayRun | None = None
+        self._job_steps = 0
+        self._job_data: tuple[np.ndarray, ...] = ()
         self.samples_rejected = 0
         self.last_cost = math.nan
         self.improvement = 0.0
@@ -128,6 +131,8 @@ class ReplayPolicyIteration:
         ):
             self.last_refit = t
             self._iterate()
+        else:
+            self._advance_job()
         k = float(schedule_kappa(np.array(math.sqrt(self.env)), *self.theta))
         floor = self._safety_floor(x1)
         kappa = self.bounds.clamp((max(k, floor[0]), max(k, floor[1])))
@@ -187,7 +192,9 @@ class ReplayPolicyIteration:
         recent = float(np.mean(d_star[-max(1, round(0.2 / dt_c)) :]))
         d_star = np.concatenate((d_star, np.full(n_tail, recent)))
         cand = np.vstack((self.grid, self.theta[None, :]))
-        all_costs = replay_cost(
+        # The evaluation is spread over ``eval_chunks`` learner ticks (same data snapshot), so
+        # that no single tick of the 25 Hz loop carries the whole replay.
+        self._job = ReplayRun(
             x1[0],
             x2[0],
             d_star,
@@ -201,6 +208,22 @@ class ReplayPolicyIteration:
             self.r,
             self.cfg.fall_angle,
         )
+        self._job_steps = math.ceil(len(d_star) / self.cfg.eval_chunks)
+        self._job_data = (t, x1, x2, u)
+        self._advance_job()
+
+    def _advance_job(self) -> None:
+        job = self._job
+        if job is None:
+            return
+        job.advance(self._job_steps)
+        if not job.done:
+            return
+        self._job = None
+        self._select(job.costs())
+        self._fit_critic(*self._job_data)
+
+    def _select(self, all_costs: np.ndarray) -> None:
         costs, current = all_costs[:-1], all_costs[-1]
         cand = self.grid
         # Robustness prior for ties (a window without large |s| says nothing about hi): prefer
@@ -218,7 +241,6 @@ class ReplayPolicyIteration:
             self.improvement = 0.0
             self.last_cost = float(current)
         self.iteration += 1
-        self._fit_critic(t, x1, x2, u)
 
     def _env_at(self, t0: float) -> float:
         best = 0.0
