@@ -35,6 +35,7 @@ plant_sim:
     - 1.0
     - 1.0
     duration: 0.0
+    wait_for_command: true
     publish_clock: false
     speed: 1.0
     lockstep_period: 0.0

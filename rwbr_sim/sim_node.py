@@ -7,6 +7,8 @@ older than ``cmd_timeout`` is stale and the wheel gets zero torque. A fall (|phi
 freezes the plant and is reported (``fell`` in the telemetry, ERROR in diagnostics).
 
 Real time (default): a steady wall timer steps the plant by 1/rate_hz; stamps are ROS time.
+With ``wait_for_command`` (default) the plant is held at its initial state (the robot on its
+stand), publishing its state, until the first valid command arrives.
 
 Sim time (``publish_clock:=true``): the sim publishes /clock and stamps with sim time, advancing
 ``speed`` times faster than real time (0: as fast as possible). With ``lockstep_period`` > 0 it
@@ -246,6 +248,9 @@ class SimNode(Node):
 
     def _rt_tick(self) -> None:
         if self.finished:
+            return
+        if self.params.config["wait_for_command"] and self.cmd_rx is None:
+            self._publish_state()  # held on its stand at the initial state until commanded
             return
         self.stats.tick(monotonic())
         self._step()

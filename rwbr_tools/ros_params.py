@@ -247,6 +247,9 @@ SIM_SCHEMA = NodeSchema(
         "duration": Scalar(
             0.0, "s of plant time, then the sim stops (0: run forever)", non_negative("duration")
         ),
+        "wait_for_command": Scalar(
+            True, "real time: hold the initial state until the first command arrives"
+        ),
         "publish_clock": Scalar(False, "run on sim time: publish /clock, stamp with sim time"),
         "speed": Scalar(
             1.0,
