@@ -80,18 +80,17 @@ def main() -> int:
         tx.sendto(pack_state(pkt), dest)
         k += 1
         time.sleep(max(0.0, t0 + k * dt - time.monotonic()))
-    json.dump(
-        {
-            "fell": plant.fell,
-            "t": plant.t,
-            "max_phi_late": max_phi,
-            "final_phi": plant.state.phi,
-            "sent": seq,
-            **counts,
-            "state_size": STATE_FMT.size,
-        },
-        open(out, "w"),
-    )
+    result = {
+        "fell": plant.fell,
+        "t": plant.t,
+        "max_phi_late": max_phi,
+        "final_phi": plant.state.phi,
+        "sent": seq,
+        **counts,
+        "state_size": STATE_FMT.size,
+    }
+    with open(out, "w") as fh:
+        json.dump(result, fh)
     return 0
 
 
