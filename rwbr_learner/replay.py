@@ -39,6 +39,7 @@ def schedule_kappa(
 class ReplayRun:
     """A replay of ``d_star`` for every candidate (rows of ``theta`` = [lo, hi, e0, e1]) that can
     be advanced in pieces (:meth:`advance`), so a real-time learner can spread it over ticks.
+    ``floor`` replays the learner's safety floor on kappa as a function of |x1|.
 
     The kappa of a candidate is recomputed every ``every`` control periods (the learner's rate)
     from the replayed |s| envelope and applied from the next period on, as in the real loop. A
@@ -59,8 +60,11 @@ class ReplayRun:
         q_diag: tuple[float, float],
         r: float,
         fall_angle: float,
+        floor: tuple[float, float, float, float] | None = None,
     ) -> None:
         c = theta.shape[0]
+        #: the learner's safety floor (x1_lo, x1_hi, kappa_lo, kappa_hi), replayed as applied
+        self.floor = floor
         self.theta = theta
         self.d = d_star.tolist()
         self.dt, self.every, self.gains = dt, every, gains
@@ -109,6 +113,10 @@ class ReplayRun:
             if k % every == 0:
                 env = (1.0 - ea) * env + ea * s * s
                 pending = schedule_kappa(sqrt(env), lo, hi, e0, e1)
+                if self.floor is not None:
+                    f0, f1, k0, k1 = self.floor
+                    w = np.clip((ax1 - f0) / (f1 - f0), 0.0, 1.0)
+                    pending = maximum(pending, k0 + (k1 - k0) * w)
             x2n = x2 + dt * (u + self.d[k])
             cost = cost + (q1w * x1 * x1 + q2w * x2 * x2 + r * u * u) * dt
             x1 = x1 + 0.5 * dt * (x2 + x2n)

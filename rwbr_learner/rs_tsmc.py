@@ -28,6 +28,7 @@ from __future__ import annotations
 import math
 import time
 from collections import deque
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -36,6 +37,22 @@ from rwbr_learner.base import ControlSample, LearnerOutput
 from rwbr_learner.bases import critic_basis
 from rwbr_learner.factory import LearnerConfig
 from rwbr_learner.replay import ReplayRun, schedule_kappa
+
+
+@dataclass(frozen=True)
+class Segment:
+    """A window of recorded data ready for replay: start state, d* sequence, its cost rate."""
+
+    x1_0: float
+    x2_0: float
+    d_star: np.ndarray
+    dt: float
+    every: int
+    env0: float
+    t_end: float
+    t_start: float
+    cost_rate: float
+
 
 #: Breakpoints (e0, e1) of the actor's schedule on the |s| envelope.
 BREAKPOINTS: tuple[tuple[float, float], ...] = ((0.05, 0.3), (0.2, 0.8), (0.6, 1.6), (1.2, 2.5))
@@ -88,7 +105,9 @@ class ReplayPolicyIteration:
         self.iteration = 0
         self.ticks = 0
         self.last_refit = -math.inf
-        self._job: ReplayRun | None = None
+        self._job: list[ReplayRun] | None = None
+        self._recent: deque[Segment] = deque()
+        self.memory: Segment | None = None
         self._job_steps = 0
         self._job_data: tuple[np.ndarray, ...] = ()
         self.samples_rejected = 0
@@ -165,10 +184,18 @@ class ReplayPolicyIteration:
     def _safety_floor(self, x1: float) -> tuple[float, float]:
         lo_x, hi_x = self.cfg.safety_x1
         w = min(1.0, max(0.0, (abs(x1) - lo_x) / (hi_x - lo_x)))
+        top = self.cfg.safety_kappa
+        b = self.bounds
         return (
-            self.bounds.k_min[0] + (min(0.0, self.bounds.k_max[0]) - self.bounds.k_min[0]) * w,
-            self.bounds.k_min[1] + (min(0.0, self.bounds.k_max[1]) - self.bounds.k_min[1]) * w,
+            b.k_min[0] + (min(top, b.k_max[0]) - b.k_min[0]) * w,
+            b.k_min[1] + (min(top, b.k_max[1]) - b.k_min[1]) * w,
         )
+
+    def _floor_spec(self) -> tuple[float, float, float, float]:
+        """The safety floor for the replay (equal gains: the tighter of the two bounds)."""
+        lo_x, hi_x = self.cfg.safety_x1
+        k_lo = max(self.bounds.k_min)
+        return (lo_x, hi_x, k_lo, min(self.cfg.safety_kappa, min(self.bounds.k_max)))
 
     def _window(self) -> np.ndarray:
         data = np.array(self.samples)
@@ -192,38 +219,81 @@ class ReplayPolicyIteration:
         recent = float(np.mean(d_star[-max(1, round(0.2 / dt_c)) :]))
         d_star = np.concatenate((d_star, np.full(n_tail, recent)))
         cand = np.vstack((self.grid, self.theta[None, :]))
-        # The evaluation is spread over ``eval_chunks`` learner ticks (same data snapshot), so
-        # that no single tick of the 25 Hz loop carries the whole replay.
-        self._job = ReplayRun(
+        q1, q2 = self.q_diag
+        now = Segment(
             x1[0],
             x2[0],
             d_star,
             dt_c,
             every,
-            self.gains,
-            cand,
-            alpha,
             env0,
-            self.q_diag,
-            self.r,
-            self.cfg.fall_angle,
+            float(t[-1]),
+            float(t[0]),
+            float(np.mean(q1 * x1**2 + q2 * x2**2 + self.r * u**2)),
         )
+        self._remember(now)
+        # The remembered window joins only when it was harder than the present one: the policy
+        # must then also cope with the worst disturbance seen so far.
+        harder = self.memory is not None and self.memory.cost_rate > now.cost_rate
+        segments = [now, self.memory] if harder and self.memory is not None else [now]
+        # The evaluation is spread over ``eval_chunks`` learner ticks (same data snapshot), so
+        # that no single tick of the 25 Hz loop carries the whole replay.
+        self._job = [
+            ReplayRun(
+                seg.x1_0,
+                seg.x2_0,
+                seg.d_star,
+                seg.dt,
+                seg.every,
+                self.gains,
+                cand,
+                alpha,
+                seg.env0,
+                self.q_diag,
+                self.r,
+                self.cfg.fall_angle,
+                self._floor_spec(),
+            )
+            for seg in segments
+        ]
         self._job_steps = math.ceil(len(d_star) / self.cfg.eval_chunks)
         self._job_data = (t, x1, x2, u)
         self._advance_job()
+
+    def _remember(self, now: Segment) -> None:
+        """Robust memory: the costliest past window that no longer overlaps the current one."""
+        if not self.cfg.robust_memory:
+            return
+        self._recent.append(now)
+        while self._recent and self._recent[0].t_end <= now.t_start:
+            old = self._recent.popleft()
+            if self.memory is None or old.cost_rate > self.memory.cost_rate:
+                self.memory = old
 
     def _advance_job(self) -> None:
         job = self._job
         if job is None:
             return
-        job.advance(self._job_steps)
-        if not job.done:
+        for run in job:
+            run.advance(self._job_steps)
+        if not all(run.done for run in job):
             return
         self._job = None
-        self._select(job.costs())
+        self._select(np.vstack([run.costs() for run in job]))
         self._fit_critic(*self._job_data)
 
-    def _select(self, all_costs: np.ndarray) -> None:
+    def _select(self, seg_costs: np.ndarray) -> None:
+        """Pick the policy from replayed costs (one row per segment, last column = current).
+
+        With a robust memory there are two segments; each is normalised by its best candidate
+        so that the quiet present and the costly remembered past weigh alike.
+        """
+        if seg_costs.shape[0] == 1:
+            all_costs = seg_costs[0]
+        else:
+            finite = np.where(np.isfinite(seg_costs), seg_costs, np.nan)
+            best_per_seg = np.nanmin(finite, axis=1, keepdims=True)
+            all_costs = (seg_costs / best_per_seg).sum(axis=0)
         costs, current = all_costs[:-1], all_costs[-1]
         cand = self.grid
         # Robustness prior for ties (a window without large |s| says nothing about hi): prefer
