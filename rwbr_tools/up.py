@@ -161,6 +161,15 @@ def start_proc(name: str, argv: list[str], env: dict[str, str], log_dir: Path) -
     return Proc(name, popen, log)
 
 
+def cpu_seconds(pid: int) -> float:
+    """utime + stime of process ``pid`` from /proc/<pid>/stat (NaN if unavailable)."""
+    try:
+        fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+        return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+    except (OSError, IndexError, ValueError):
+        return math.nan
+
+
 class Monitor:
     """An rclpy node in this process that follows sim, control and learner telemetry."""
 
@@ -362,6 +371,7 @@ def run_up(opts: UpOptions, out: TextIO = sys.stderr) -> dict[str, Any]:
             log_dir,
         )
         procs.insert(0, sim)
+        cpu0 = {p.name: (cpu_seconds(p.popen.pid), time.monotonic()) for p in procs}
         speed = opts.speed if opts.on_sim_time else 1.0
         wall_limit = opts.start_timeout + (opts.duration / speed if speed > 0 else 600.0) * 3 + 30
         last_status = 0.0
@@ -392,6 +402,12 @@ def run_up(opts: UpOptions, out: TextIO = sys.stderr) -> dict[str, Any]:
         mon.spin(0.3)  # the last telemetry of the controller
         wall = time.monotonic() - (t_start or start)
         summary = summarize(opts, mon, wall)
+        summary["cpu_percent"] = {
+            p.name: 100.0
+            * (cpu_seconds(p.popen.pid) - cpu0[p.name][0])
+            / (time.monotonic() - cpu0[p.name][1])
+            for p in procs
+        }
     except KeyboardInterrupt:
         interrupted = True
         print("\nrwbr up: interrupted, stopping", file=out)
