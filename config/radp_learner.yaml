@@ -19,6 +19,7 @@ radp_learner:
       safety_x1:
       - 0.25
       - 0.45
+      safety_kappa: 0.0
       fall_angle: 1.0471975511965976
       ridge: 0.001
       max_weight_norm: 1000.0
