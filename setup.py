@@ -22,7 +22,6 @@ setup(
     maintainer_email="rwbr@example.org",
     description="RWBR balancing with online robust self-learning TSMC (RS-TSMC) on ROS 2",
     license="Apache-2.0",
-    tests_require=["pytest"],
     entry_points={
         "console_scripts": [
             "rwbr = rwbr_tools.cli:main",
