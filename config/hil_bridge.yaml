@@ -10,3 +10,4 @@ hil_bridge:
     poll_hz: 1000.0
     executor: events
     diagnostics_hz: 1.0
+    rt_priority: 0

@@ -36,6 +36,8 @@ plant_sim:
     - 1.0
     duration: 0.0
     wait_for_command: true
+    wait_subscribers: 1
+    wait_telemetry_subscribers: 0
     publish_clock: false
     speed: 1.0
     lockstep_period: 0.0
@@ -45,3 +47,4 @@ plant_sim:
     start_timeout: 30.0
     executor: events
     diagnostics_hz: 1.0
+    rt_priority: 0

@@ -59,3 +59,4 @@ radp_learner:
     reset_learner: 0
     executor: events
     diagnostics_hz: 1.0
+    rt_priority: 0

@@ -34,3 +34,4 @@ tsmc_controller:
     r: 1.0
     executor: events
     diagnostics_hz: 1.0
+    rt_priority: 0

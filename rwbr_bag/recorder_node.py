@@ -216,8 +216,9 @@ def options_from_args(args: argparse.Namespace) -> RecorderOptions:
     )
 
 
-def run(options: RecorderOptions) -> int:
-    """Record until SIGINT/SIGTERM; returns the exit code."""
+def run(options: RecorderOptions, ros_args: Sequence[str] = ()) -> int:
+    """Record until SIGINT/SIGTERM; returns the exit code. ``ros_args`` (``--ros-args ...``,
+    e.g. ``-p use_sim_time:=true``) go to rclpy."""
     import rclpy
     from rclpy.executors import SingleThreadedExecutor
     from rclpy.signals import SignalHandlerOptions
@@ -229,7 +230,10 @@ def run(options: RecorderOptions) -> int:
 
     signal.signal(signal.SIGINT, on_signal)
     signal.signal(signal.SIGTERM, on_signal)
-    rclpy.init(signal_handler_options=SignalHandlerOptions.NO)
+    rclpy.init(
+        args=["recorder", *ros_args] if ros_args else None,
+        signal_handler_options=SignalHandlerOptions.NO,
+    )
     node = rclpy.create_node(NODE_NAME)
     recorder = Recorder(node, options)
     executor = SingleThreadedExecutor()
@@ -265,8 +269,11 @@ def run(options: RecorderOptions) -> int:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Console-script entry point."""
-    args = build_parser().parse_args(list(sys.argv[1:] if argv is None else argv))
-    return run(options_from_args(args))
+    raw = list(sys.argv[1:] if argv is None else argv)
+    # ROS arguments (as `ros2 run` and `rwbr up` pass them) go to rclpy, the rest to argparse.
+    cut = raw.index("--ros-args") if "--ros-args" in raw else len(raw)
+    args = build_parser().parse_args(raw[:cut])
+    return run(options_from_args(args), raw[cut:])
 
 
 if __name__ == "__main__":

@@ -102,6 +102,7 @@ class SimNode(Node):
         self.counts: Counter[str] = Counter()
         self.fell_at: float | None = None
         self.finished = False
+        self._audience = False
         self.stats = LoopStats(self.dt if not self.sim_time else self.dt / max(cfg["speed"], 1e-9))
         self._sent: dict[int, float] = {}  # state stamp -> wall time it was published
         self._block_t: int | None = None
@@ -246,8 +247,18 @@ class SimNode(Node):
             }
             self.pub_tel.publish(named_vector_msg(stamp, SIM_FIELDS, values))
 
+    def _audience_ready(self) -> bool:
+        """True once every expected subscriber has matched (then it stays True)."""
+        if not self._audience:
+            cfg = self.params.config
+            self._audience = (
+                self.pub_imu.get_subscription_count() >= cfg["wait_subscribers"]
+                and self.pub_tel.get_subscription_count() >= cfg["wait_telemetry_subscribers"]
+            )
+        return self._audience
+
     def _rt_tick(self) -> None:
-        if self.finished:
+        if self.finished or not self._audience_ready():
             return
         if self.params.config["wait_for_command"] and self.cmd_rx is None:
             self._publish_state()  # held on its stand at the initial state until commanded
@@ -293,7 +304,7 @@ class SimNode(Node):
 
     def _pump(self) -> None:
         """Sim time: advance while lockstep and the wall pacing allow (bounded per call)."""
-        if not self.sim_time:
+        if not self.sim_time or not self._audience_ready():
             return
         speed = self.params.config["speed"]
         for _ in range(200):

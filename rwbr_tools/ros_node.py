@@ -6,6 +6,8 @@ converts messages with :mod:`msg_defs.conversions`.
 
 from __future__ import annotations
 
+import contextlib
+import gc
 import sys
 import time
 from collections.abc import Callable, Sequence
@@ -89,8 +91,13 @@ def run_node(
         except ValueError as exc:
             print(f"{schema.node}: invalid parameters: {exc}", file=sys.stderr)
             return 2
+        apply_rt_priority(schema.node, int(node.params.config.get("rt_priority", 0)))
         executor = make_executor(node.params.config["executor"])
         executor.add_node(node)
+        # Everything built at start-up is permanent: keep it out of the cyclic GC, whose full
+        # collections otherwise pause the loop for milliseconds.
+        gc.collect()
+        gc.freeze()
         try:
             while rclpy.ok():
                 executor.spin_once(timeout_sec=0.1)
@@ -104,6 +111,33 @@ def run_node(
             finally:
                 node.destroy_node()
         rclpy.try_shutdown()
+
+
+def apply_rt_priority(name: str, priority: int) -> bool:
+    """Run this process (all its threads) under SCHED_FIFO at ``priority`` (0: leave it alone).
+
+    A control loop that a CPU burst of another process (a node starting, a test) can delay by
+    100 ms lets an open-loop-unstable robot fall; real-time scheduling keeps the loop on time.
+    Returns False (with a warning) where the OS refuses it.
+    """
+    import os
+
+    if priority <= 0:
+        return False
+    try:
+        # every thread of the process: DDS's receive threads deliver the samples the loop waits on
+        tids = (
+            [int(t) for t in os.listdir("/proc/self/task")]
+            if os.path.isdir("/proc/self/task")
+            else [0]
+        )
+        for tid in tids:
+            with contextlib.suppress(ProcessLookupError):  # a thread that ended meanwhile
+                os.sched_setscheduler(tid, os.SCHED_FIFO, os.sched_param(priority))
+    except (PermissionError, OSError, AttributeError) as exc:
+        print(f"{name}: rt_priority {priority} refused ({exc}); normal scheduling", file=sys.stderr)
+        return False
+    return True
 
 
 def monotonic() -> float:

@@ -222,7 +222,19 @@ _common = {
         "events", "rclpy executor: events (EventsExecutor) or single", one_of("executor", EXECUTORS)
     ),
     "diagnostics_hz": Scalar(1.0, "rate of /diagnostics (wall clock)", positive("diagnostics_hz")),
+    "rt_priority": Scalar(
+        0,
+        "SCHED_FIFO priority of the process, 1-99 (0: normal scheduling); needs CAP_SYS_NICE, "
+        "falls back to normal scheduling with a warning",
+        lambda v: _rt_priority(v),
+    ),
 }
+
+
+def _rt_priority(v: Any) -> None:
+    if not (0 <= int(v) <= 99):
+        raise ValueError(f"rt_priority must be in 0..99, got {v!r}")
+
 
 SIM_SCHEMA = NodeSchema(
     node="plant_sim",
@@ -249,6 +261,17 @@ SIM_SCHEMA = NodeSchema(
         ),
         "wait_for_command": Scalar(
             True, "real time: hold the initial state until the first command arrives"
+        ),
+        "wait_subscribers": Scalar(
+            1,
+            "hold the initial state (publishing nothing) until the IMU has this many matched "
+            "subscriptions (e.g. controller + recorder): no message is lost to a late DDS match",
+            non_negative("wait_subscribers"),
+        ),
+        "wait_telemetry_subscribers": Scalar(
+            0,
+            "the same for the sim telemetry (e.g. a monitor + recorder)",
+            non_negative("wait_telemetry_subscribers"),
         ),
         "publish_clock": Scalar(False, "run on sim time: publish /clock, stamp with sim time"),
         "speed": Scalar(

@@ -52,6 +52,7 @@ class UpOptions:
     control_hz: float = 50.0
     learner_hz: float = 25.0
     sim_rate: float = 0.0  # 0: 200 Hz in real time, control_hz on sim time
+    rt_priority: int = 50  # SCHED_FIFO of plant_sim and tsmc_controller in real time (0: off)
     record: Path | None = None
     json_path: Path | None = None
     domain_id: int | None = None
@@ -68,6 +69,8 @@ class UpOptions:
             raise ValueError(f"case must be 0, 1 or 2, got {self.case!r}")
         if not (self.duration > 0 and math.isfinite(self.duration)):
             raise ValueError(f"duration must be > 0, got {self.duration!r}")
+        if not (0 <= self.rt_priority <= 99):
+            raise ValueError(f"rt_priority must be in 0..99, got {self.rt_priority!r}")
         if not (self.speed >= 0 and math.isfinite(self.speed)):
             raise ValueError(f"speed must be >= 0 (0: as fast as possible), got {self.speed!r}")
 
@@ -84,6 +87,9 @@ def node_params(opts: UpOptions) -> dict[str, dict[str, Any]]:
         "duration": opts.duration,
         "rate_hz": opts.sim_rate or (opts.control_hz if sim_t else 200.0),
         "publish_clock": sim_t,
+        # hold t = 0 until controller (+ recorder) and the monitor (+ recorder) have matched
+        "wait_subscribers": 1 + (opts.record is not None),
+        "wait_telemetry_subscribers": 1 + (opts.record is not None),
     }
     if sim_t:
         sim.update(
@@ -97,6 +103,10 @@ def node_params(opts: UpOptions) -> dict[str, dict[str, Any]]:
         "tsmc_controller": {"mode": opts.controller, "control_hz": opts.control_hz},
         "radp_learner": {"mode": opts.controller, "learner_hz": opts.learner_hz},
     }
+    if not sim_t and opts.rt_priority > 0:
+        # the loop of robot and board: keep it on time when other processes burst
+        out["plant_sim"]["rt_priority"] = opts.rt_priority
+        out["tsmc_controller"]["rt_priority"] = opts.rt_priority
     if sim_t:
         out["tsmc_controller"]["use_sim_time"] = True
         out["radp_learner"]["use_sim_time"] = True

@@ -46,6 +46,13 @@ def register(subparsers: Any) -> None:
         default=[],
         help="ROS 2 params YAML given to every node (repeatable)",
     )
+    p.add_argument(
+        "--rt-priority",
+        type=int,
+        default=50,
+        help="SCHED_FIFO priority of simulator and controller in real time (0: normal "
+        "scheduling; refused without CAP_SYS_NICE, with a warning)",
+    )
     p.add_argument("--log-dir", type=Path, default=None, help="node logs (default: a tmp dir)")
     p.add_argument("--no-status", action="store_true", help="no live status line")
     p.set_defaults(func=run)
@@ -69,6 +76,7 @@ def run(args: argparse.Namespace) -> int:
             status=not args.no_status,
             log_dir=args.log_dir,
             params_files=args.params_file,
+            rt_priority=args.rt_priority,
         )
     except ValueError as exc:
         print(f"rwbr up: {exc}", file=sys.stderr)

@@ -27,7 +27,12 @@ def test_learner_killed_and_restarted(tmp_path):
         ctrl_tel = Collector(probe, JointState, CONTROL_TELEMETRY.name, depth=200)
         sim_tel = Collector(probe, JointState, SIM_TELEMETRY.name, depth=200)
         spin = Spinner(probe)
-        ctrl = ros.start_module("rwbr_control.tsmc_node", ["--ros-args", "-p", "mode:=rs-tsmc"])
+        # rt_priority as `rwbr up` gives it: the real-time loop must not stall while a learner
+        # process starts on this 2-core machine
+        rt = ["-p", "rt_priority:=50"]
+        ctrl = ros.start_module(
+            "rwbr_control.tsmc_node", ["--ros-args", "-p", "mode:=rs-tsmc", *rt]
+        )
         learner_args = ["--ros-args", "-p", "mode:=rs-tsmc", "-p", f"kappa_horizon:={HORIZON}"]
         learner = ros.start_module("rwbr_learner.learner_node", learner_args, name="learner1")
         spin.spin_until(
@@ -39,7 +44,9 @@ def test_learner_killed_and_restarted(tmp_path):
             20,
             "controller and learner",
         )
-        sim = ros.start_module("rwbr_sim.sim_node", ["--ros-args", "-p", "disturbance.case:=1"])
+        sim = ros.start_module(
+            "rwbr_sim.sim_node", ["--ros-args", "-p", "disturbance.case:=1", *rt]
+        )
         spin.spin_until(lambda: probe.count_subscribers(WHEEL_EFFORT_CMD.name) >= 1, 20, "sim")
 
         def valid_recent(n: int = 25) -> float:

@@ -1,0 +1,96 @@
+"""Record a real graph run (``rwbr up --record``): every message the nodes published is in the
+bag, in order, with the right stamps, and rosbags (Reader and AnyReader) and mcap-ros2-support
+decode it."""
+
+from __future__ import annotations
+
+import itertools
+from collections import Counter
+
+import pytest
+from node_helpers import run_up
+from ros_helpers import ros_env
+
+from msg_defs import (
+    CLOCK,
+    CONTROL_TELEMETRY,
+    GAIN_CORRECTION,
+    IMU,
+    LEARNER_TELEMETRY,
+    SIM_TELEMETRY,
+    WHEEL_EFFORT_CMD,
+    WHEEL_STATE,
+)
+
+pytestmark = [pytest.mark.ros, pytest.mark.slow]
+
+
+def test_graph_run_is_recorded_completely(tmp_path):
+    from rosbags.highlevel import AnyReader
+    from rosbags.rosbag2 import Reader
+
+    env = ros_env(tmp_path)
+    bag = tmp_path / "bag"
+    duration, hz = 4.0, 50.0
+    s = run_up(
+        env,
+        tmp_path,
+        "--case",
+        "2",
+        "--controller",
+        "rs-tsmc",
+        "--duration",
+        str(duration),
+        "--speed",
+        "5",
+        "--record",
+        str(bag),
+        "--domain-id",
+        env["ROS_DOMAIN_ID"],
+    )
+    assert s["completed"] and not s["fell"], s["_stderr"]
+    assert s["exit_codes"].get("recorder") == 0, s["exit_codes"]
+
+    with Reader(bag) as reader:
+        counts = Counter(c.topic for c, _, _ in reader.messages())
+    steps = round(duration * hz)
+    # the simulator publishes the initial state, then one state per step (lockstep, sim time)
+    for spec in (IMU, WHEEL_STATE, SIM_TELEMETRY, CLOCK):
+        assert counts[spec.name] >= steps, (spec.name, counts)
+    assert counts[IMU.name] == counts[WHEEL_STATE.name] == counts[CLOCK.name]
+    # the controller publishes one command and one telemetry per step (lockstep: one per
+    # control instant), the learner one kappa and one telemetry per learner instant
+    assert counts[CONTROL_TELEMETRY.name] == counts[WHEEL_EFFORT_CMD.name]
+    # (+ a few answers to states the simulator re-sent while it waited in lockstep)
+    assert steps <= counts[WHEEL_EFFORT_CMD.name] <= steps + 5
+    n_learn = round(duration * 25.0)
+    for spec in (GAIN_CORRECTION, LEARNER_TELEMETRY):
+        assert n_learn <= counts[spec.name] <= n_learn + 5, (spec.name, counts)
+
+    # in order, with the stamps the nodes gave: telemetry stamp = its time field t
+    paths = sorted(bag.glob("*.mcap"))
+    with AnyReader(paths) as any_reader:
+        conns = [c for c in any_reader.connections if c.topic == CONTROL_TELEMETRY.name]
+        stamps, ts = [], []
+        for conn, _, raw in any_reader.messages(connections=conns):
+            msg = any_reader.deserialize(raw, conn.msgtype)
+            stamps.append(msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9)
+            ts.append(msg.position[list(msg.name).index("t")])
+    assert len(stamps) == counts[CONTROL_TELEMETRY.name]
+    assert all(b >= a for a, b in itertools.pairwise(stamps))  # in order (re-sent: equal)
+    assert len(set(stamps)) >= steps  # every control instant is there
+    assert ts == pytest.approx(stamps, abs=1e-6)
+    assert ts[-1] == pytest.approx(duration, abs=1.0 / hz + 1e-6)
+
+    # and the independent ROS 2 MCAP decoder reads the same number of messages
+    from mcap.reader import make_reader
+    from mcap_ros2.decoder import DecoderFactory
+
+    n = 0
+    for path in paths:
+        with path.open("rb") as f:
+            for _schema, _channel, _message, _decoded in make_reader(
+                f, decoder_factories=[DecoderFactory()]
+            ).iter_decoded_messages():
+                n += 1
+    assert n == sum(counts.values())
