@@ -90,19 +90,10 @@ def run_offline(
 ) -> OfflineResult:
     """Replay the bag's telemetry through a fresh learner core; compare with recorded kappa."""
     from rwbr_learner.base import ControlSample
-    from rwbr_learner.factory import make_learner
+    from rwbr_learner.factory import learner_from_settings
 
     cfg = learner_config(params_file, overrides or {})
-    learner = make_learner(
-        cfg["mode"],
-        cfg["learner"],
-        gains=cfg["gains"],
-        bounds=cfg["bounds"],
-        q_diag=cfg["q_diag"],
-        r=cfg["r"],
-        learner_dt=1.0 / cfg["learner_hz"],
-        nominal=cfg["nominal"],
-    )
+    learner = learner_from_settings(cfg)
     period = 1.0 / cfg["learner_hz"]
     bounds = cfg["bounds"]
     dec = Decoder(bag)

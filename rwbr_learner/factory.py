@@ -3,7 +3,9 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass
+from typing import Any
 
 from rwbr_control.tsmc import KappaBounds, TsmcGains
 from rwbr_learner.base import Learner, NullLearner
@@ -119,3 +121,18 @@ def make_learner(
 
         return STsmcLearner(cfg, gains=gains, bounds=bounds, r=r, dt=learner_dt)
     raise ValueError(f"unknown controller mode {mode!r}; use tsmc, rs-tsmc, r-tsmc or s-tsmc")
+
+
+def learner_from_settings(cfg: Mapping[str, Any]) -> Learner:
+    """The learner core for a node's settings (keys of rwbr_tools.ros_params.LEARNER_SCHEMA:
+    mode, learner, gains, bounds, q_diag, r, learner_hz, nominal)."""
+    return make_learner(
+        cfg["mode"],
+        cfg["learner"],
+        gains=cfg["gains"],
+        bounds=cfg["bounds"],
+        q_diag=cfg["q_diag"],
+        r=cfg["r"],
+        learner_dt=1.0 / cfg["learner_hz"],
+        nominal=cfg["nominal"],
+    )

@@ -40,7 +40,7 @@ from msg_defs.diagnostics import OK, WARN, status_msg
 from msg_defs.fields import LEARNER_FIELDS
 from msg_defs.qos import to_rclpy
 from rwbr_learner.base import ControlSample, Learner
-from rwbr_learner.factory import make_learner
+from rwbr_learner.factory import learner_from_settings
 from rwbr_tools.loop_stats import LoopStats
 from rwbr_tools.ros_node import create_diagnostics, monotonic, run_node
 from rwbr_tools.ros_params import LEARNER_SCHEMA, BoundParams
@@ -82,16 +82,7 @@ def sample_from_values(v: dict[str, float]) -> ControlSample:
 
 def build_learner(cfg: dict[str, Any]) -> Learner:
     """The learner core for a node configuration (see rwbr_tools.ros_params.LEARNER_SCHEMA)."""
-    return make_learner(
-        cfg["mode"],
-        cfg["learner"],
-        gains=cfg["gains"],
-        bounds=cfg["bounds"],
-        q_diag=cfg["q_diag"],
-        r=cfg["r"],
-        learner_dt=1.0 / cfg["learner_hz"],
-        nominal=cfg["nominal"],
-    )
+    return learner_from_settings(cfg)
 
 
 class LearnerNode(Node):
