@@ -8,7 +8,7 @@ radp_learner:
       explore_std: 0.3
       explore_until: 20.0
       window: 10.0
-      refit_period: 1.0
+      refit_period: 2.0
       pi_iterations: 3
       warmup: 2.0
       tail: 2.0

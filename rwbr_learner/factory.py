@@ -27,7 +27,7 @@ class LearnerConfig:
     explore_std: float = 0.3  # std of the exploration added to kappa (irl, paper updates)
     explore_until: float = 20.0  # s: exploration stops after this time (0: never explore)
     window: float = 10.0  # s of recorded data the policy evaluation uses (adp, irl)
-    refit_period: float = 1.0  # s between two policy iterations (adp, irl)
+    refit_period: float = 2.0  # s between two policy iterations (adp, irl)
     pi_iterations: int = 3  # policy-iteration sweeps per refit (irl)
     warmup: float = 2.0  # s of data before the first policy iteration (adp, irl)
     tail: float = 2.0  # s: adp replay continues past the data with d* held at its recent mean
