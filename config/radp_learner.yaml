@@ -14,7 +14,7 @@ radp_learner:
       tail: 2.0
       env_tau: 0.2
       robust_memory: true
-      eval_chunks: 2
+      eval_chunks: 4
       switch_margin: 0.01
       safety_x1:
       - 0.25
