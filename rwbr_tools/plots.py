@@ -25,6 +25,8 @@ def plot_results(results: list[EpisodeResult], out: Path) -> list[Path]:
                 ls = r.learner_series
                 axes[0].plot(ls["t"], ls.get("Wc_norm", ls["t"] * 0), label=_label(r))
                 axes[1].plot(ls["t"], ls.get("Wa_norm", ls["t"] * 0), label=_label(r))
+            for ax in axes:  # the learners' norms differ by orders of magnitude
+                ax.set_yscale("symlog", linthresh=1.0)
             axes[0].set_ylabel("||W_c||")
             axes[1].set_ylabel("||W_a|| (rs-tsmc: ||theta||)")
             axes[1].set_xlabel("t (s)")
