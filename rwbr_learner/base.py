@@ -91,6 +91,11 @@ class Learner(Protocol):
         """Run one learner step at time ``t`` and return the gain correction to publish."""
         ...
 
+    def improve(self) -> None:
+        """Heavy work the last tick triggered, run after its output was published (a node
+        calls it right after publishing; ``tick`` runs it first if nobody did). No-op if none."""
+        ...
+
     def reset(self) -> None:
         """Forget everything learned (weights back to their initial values)."""
         ...
@@ -120,6 +125,9 @@ class NullLearner:
 
     def tick(self, t: float) -> LearnerOutput:
         return LearnerOutput((0.0, 0.0), {"t": t, "samples_rejected": self.samples_rejected})
+
+    def improve(self) -> None:
+        return None
 
     def reset(self) -> None:
         self.samples_rejected = 0

@@ -212,7 +212,6 @@ class LearnerNode(Node):
         out = self.learner.tick(t)
         took = monotonic() - start
         self.stats.tick(start)
-        self.stats.compute(took)
         self.new_samples = 0
         self.iteration += 1
         kappa = (float(out.kappa[0]), float(out.kappa[1]))
@@ -226,6 +225,10 @@ class LearnerNode(Node):
         tel.update({"t": t, "d_alpha1": kappa[0], "d_beta1": kappa[1]})
         tel.setdefault("samples_rejected", float(self.counts["samples_rejected"]))
         self.pub_tel.publish(named_vector_msg(stamp_ns, LEARNER_FIELDS, tel))
+        # the correction is out: now the policy iteration it triggered (same order as batch)
+        start = monotonic()
+        self.learner.improve()
+        self.stats.compute(took + monotonic() - start)
 
     # --- diagnostics ----------------------------------------------------------------------------
 

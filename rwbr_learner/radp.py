@@ -130,6 +130,10 @@ class RadpLearner:
         self.last_update_ms = (time.perf_counter() - t0) * 1e3
         return LearnerOutput(kappa, self._telemetry(t))
 
+    def improve(self) -> None:
+        """All of this learner's work happens in :meth:`tick`."""
+        return None
+
     def state_dict(self) -> dict[str, list[float]]:
         return {"w_c": self.w_c.tolist(), "w_a": self.w_a.tolist(), "rho": [self.rho]}
 

@@ -105,6 +105,8 @@ class ReplayPolicyIteration:
         self.iteration = 0
         self.ticks = 0
         self.last_refit = -math.inf
+        self._pending: str | None = None
+        self.last_improve_ms = 0.0
         self._job: list[ReplayRun] | None = None
         self._recent: deque[Segment] = deque()
         self.memory: Segment | None = None
@@ -131,6 +133,10 @@ class ReplayPolicyIteration:
         return True
 
     def tick(self, t: float) -> LearnerOutput:
+        """Act with the current policy; the policy iteration this tick triggers runs in
+        :meth:`improve` (called by a node right after publishing, or at the next tick at the
+        latest), so the correction is out before the heavy work and the result is the same."""
+        self.improve()
         t0 = time.perf_counter()
         self.ticks += 1
         if self.samples:
@@ -142,21 +148,32 @@ class ReplayPolicyIteration:
                 self.env_hist.popleft()
         else:
             x1 = 0.0
-        data_span = (self.samples[-1][0] - self.samples[0][0]) if self.samples else 0.0
-        if (
-            t - self.last_refit >= self.cfg.refit_period - 1e-9
-            and data_span >= self.cfg.warmup
-            and len(self.samples) > 10
-        ):
-            self.last_refit = t
-            self._iterate()
-        else:
-            self._advance_job()
         k = float(schedule_kappa(np.array(math.sqrt(self.env)), *self.theta))
         floor = self._safety_floor(x1)
         kappa = self.bounds.clamp((max(k, floor[0]), max(k, floor[1])))
-        self.last_update_ms = (time.perf_counter() - t0) * 1e3
+        data_span = (self.samples[-1][0] - self.samples[0][0]) if self.samples else 0.0
+        refit = (
+            t - self.last_refit >= self.cfg.refit_period - 1e-9
+            and data_span >= self.cfg.warmup
+            and len(self.samples) > 10
+        )
+        if refit:
+            self.last_refit = t
+        self._pending = "refit" if refit else "advance"
+        self.last_update_ms = (time.perf_counter() - t0) * 1e3 + self.last_improve_ms
         return LearnerOutput(kappa, self._telemetry(t))
+
+    def improve(self) -> None:
+        """The policy-iteration work the last tick triggered (a no-op if already done)."""
+        pending, self._pending = self._pending, None
+        if pending is None:
+            return
+        t0 = time.perf_counter()
+        if pending == "refit":
+            self._iterate()
+        else:
+            self._advance_job()
+        self.last_improve_ms = (time.perf_counter() - t0) * 1e3
 
     def state_dict(self) -> dict[str, list[float]]:
         return {

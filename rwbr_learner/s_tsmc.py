@@ -108,6 +108,10 @@ class STsmcLearner:
             },
         )
 
+    def improve(self) -> None:
+        """All of this learner's work happens in :meth:`tick`."""
+        return None
+
     def state_dict(self) -> dict[str, list[float]]:
         return {"w": self.w.tolist()}
 
