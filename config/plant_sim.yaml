@@ -35,6 +35,7 @@ plant_sim:
     - 1.0
     - 1.0
     duration: 0.0
+    loop: thread
     wait_for_command: true
     wait_subscribers: 1
     wait_telemetry_subscribers: 0

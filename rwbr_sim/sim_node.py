@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import math
 import sys
+import threading
 from collections import Counter
 from collections.abc import Sequence
 from typing import Any
@@ -51,6 +52,7 @@ from rwbr_tools.loop_stats import LoopStats
 from rwbr_tools.ros_node import create_diagnostics, monotonic, run_node, steady_clock
 from rwbr_tools.ros_params import SIM_SCHEMA, BoundParams
 
+SPIN_S = 0.0003  # s of busy wait before a deadline of the real-time loop thread
 RESEND_S = 0.02
 #: Settings that define the time base; they are read at start only.
 FROZEN = (
@@ -138,6 +140,12 @@ class SimNode(Node):
             period = self.dt / speed if speed > 0 else 0.001
             self.timer = self.create_timer(min(period, 0.005), self._pump, clock=steady_clock())
             self._publish_state()
+        elif cfg["loop"] == "thread":
+            # A deadline loop in its own thread (sleep, then a short spin): rclpy timers jitter
+            # by milliseconds here at 200 Hz (p99 1.7 ms idle), a sleep loop by ~0.4 ms.
+            self._stop = threading.Event()
+            self._thread = threading.Thread(target=self._rt_loop, name="plant_loop", daemon=True)
+            self._thread.start()
         else:
             self.timer = self.create_timer(self.dt, self._rt_tick, clock=steady_clock())
 
@@ -346,8 +354,28 @@ class SimNode(Node):
             level, text = WARN, "torque command stale: zero torque"
         return [status_msg("plant_sim: loop", level, text, values)]
 
+    def _rt_loop(self) -> None:
+        """Real time: call :meth:`_rt_tick` at every multiple of dt (monotonic deadlines)."""
+        period = self.dt
+        t_next = monotonic() + period
+        while not self._stop.is_set():
+            rem = t_next - monotonic()
+            if rem > SPIN_S:
+                self._stop.wait(rem - SPIN_S)
+            while monotonic() < t_next:
+                pass
+            self._rt_tick()
+            t_next += period
+            late = monotonic() - t_next
+            if late > period:  # overrun (a stall): skip the missed instants, do not burst
+                t_next += period * math.ceil(late / period)
+
     def shutdown(self) -> None:
-        """Nothing to save."""
+        """Stop the real-time loop thread, if any."""
+        stop = getattr(self, "_stop", None)
+        if stop is not None:
+            stop.set()
+            self._thread.join(timeout=1.0)
 
 
 def main(argv: Sequence[str] | None = None) -> int:

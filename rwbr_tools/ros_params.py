@@ -259,6 +259,12 @@ SIM_SCHEMA = NodeSchema(
         "duration": Scalar(
             0.0, "s of plant time, then the sim stops (0: run forever)", non_negative("duration")
         ),
+        "loop": Scalar(
+            "thread",
+            "real-time stepping: thread (a deadline loop in its own thread) or timer (an rclpy "
+            "timer on the executor)",
+            one_of("loop", ("thread", "timer")),
+        ),
         "wait_for_command": Scalar(
             True, "real time: hold the initial state until the first command arrives"
         ),

@@ -58,14 +58,24 @@ def test_graph_run_is_recorded_completely(tmp_path):
     for spec in (IMU, WHEEL_STATE, SIM_TELEMETRY, CLOCK):
         assert counts[spec.name] >= steps, (spec.name, counts)
     assert counts[IMU.name] == counts[WHEEL_STATE.name] == counts[CLOCK.name]
-    # the controller publishes one command and one telemetry per step (lockstep: one per
-    # control instant), the learner one kappa and one telemetry per learner instant
+    # the controller publishes one command and one telemetry per state sample it answers
     assert counts[CONTROL_TELEMETRY.name] == counts[WHEEL_EFFORT_CMD.name]
-    # (+ a few answers to states the simulator re-sent while it waited in lockstep)
-    assert steps <= counts[WHEEL_EFFORT_CMD.name] <= steps + 5
+    assert counts[GAIN_CORRECTION.name] == counts[LEARNER_TELEMETRY.name]
+
+    def distinct_stamps(topic: str) -> set[int]:
+        with AnyReader([bag]) as r:
+            conns = [c for c in r.connections if c.topic == topic]
+            out = set()
+            for conn, _, raw in r.messages(connections=conns):
+                m = r.deserialize(raw, conn.msgtype)
+                out.add(m.header.stamp.sec * 1_000_000_000 + m.header.stamp.nanosec)
+            return out
+
+    # one command per control instant and one correction per learner instant (the simulator
+    # re-sends a state it is waiting on, and a re-sent state is answered again: same stamp)
+    assert steps <= len(distinct_stamps(WHEEL_EFFORT_CMD.name)) <= steps + 1
     n_learn = round(duration * 25.0)
-    for spec in (GAIN_CORRECTION, LEARNER_TELEMETRY):
-        assert n_learn <= counts[spec.name] <= n_learn + 5, (spec.name, counts)
+    assert n_learn <= len(distinct_stamps(GAIN_CORRECTION.name)) <= n_learn + 1
 
     # in order, with the stamps the nodes gave: telemetry stamp = its time field t
     paths = sorted(bag.glob("*.mcap"))
