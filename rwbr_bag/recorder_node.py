@@ -160,6 +160,12 @@ class Recorder:
         for name, c in self.stats.topics.items():
             values.append(KeyValue(key=f"received {name}", value=str(c.received)))
             values.append(KeyValue(key=f"written {name}", value=str(c.written)))
+        # publishers each subscription has matched (reader side): a publisher that waits for
+        # this before its first message loses nothing to the DDS match race
+        for sub in self.subscriptions:
+            values.append(
+                KeyValue(key=f"matched {sub.topic_name}", value=str(sub.get_publisher_count()))
+            )
         status.values = values
         msg = DiagnosticArray()
         msg.header.stamp = self.node.get_clock().now().to_msg()

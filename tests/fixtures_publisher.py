@@ -119,6 +119,11 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--topics", nargs="+", default=None)
     p.add_argument("--manifest", type=Path, default=None)
     p.add_argument("--wait-subscribers", type=float, default=10.0, help="timeout, s")
+    p.add_argument(
+        "--wait-recorder",
+        action="store_true",
+        help="also wait for the recorder's diagnostics to report every topic matched",
+    )
     p.add_argument("--depth", type=int, default=None, help="publisher history depth override")
     p.add_argument("--ack-timeout", type=float, default=5.0, help="wait for acks at the end, s")
     args = p.parse_args(argv)
@@ -148,6 +153,26 @@ def main(argv: list[str] | None = None) -> int:
             print(f"no subscription on {missing}", file=sys.stderr, flush=True)
             return 3
         executor.spin_once(timeout_sec=0.02)
+
+    if args.wait_recorder:
+        # Writer-side matching is not reader-side matching: wait until the recorder says (in
+        # its diagnostics) that each of its subscriptions has matched a publisher.
+        from diagnostic_msgs.msg import DiagnosticArray
+
+        seen: dict[str, int] = {}
+
+        def on_diag(msg: DiagnosticArray) -> None:
+            for st in msg.status:
+                for kv in st.values:
+                    if kv.key.startswith("matched "):
+                        seen[kv.key[len("matched ") :]] = int(kv.value)
+
+        node.create_subscription(DiagnosticArray, DIAGNOSTICS.name, on_diag, 10)
+        while any(seen.get(s.name, 0) < 1 for s in specs):
+            if time.monotonic() > deadline + args.wait_subscribers:
+                print(f"recorder never matched: {seen}", file=sys.stderr, flush=True)
+                return 3
+            executor.spin_once(timeout_sec=0.05)
 
     sent: dict[str, list[list[Any]]] = {s.name: [] for s in specs}
     nxt = {s.name: 0 for s in specs}

@@ -71,7 +71,15 @@ def recorded(tmp_path_factory: pytest.TempPathFactory) -> Any:
         manifest = tmp / "manifest.json"
         pub = ros.start_script(
             PUBLISHER,
-            ["--duration", "2.0", "--manifest", str(manifest), "--wait-subscribers", "20"],
+            [
+                "--duration",
+                "2.0",
+                "--manifest",
+                str(manifest),
+                "--wait-subscribers",
+                "20",
+                "--wait-recorder",
+            ],
         )
         assert pub.wait(timeout=60) == 0, pub.output()
         assert rec.stop(timeout=20) == 0, rec.output()
@@ -157,7 +165,15 @@ def test_sigkill_then_recover_keeps_a_prefix(tmp_path: Path) -> None:
         manifest = tmp_path / "manifest.json"
         pub = ros.start_script(
             PUBLISHER,
-            ["--duration", "4.0", "--manifest", str(manifest), "--ack-timeout", "1.0"],
+            [
+                "--duration",
+                "4.0",
+                "--manifest",
+                str(manifest),
+                "--ack-timeout",
+                "1.0",
+                "--wait-recorder",
+            ],
         )
         mcap = bag / "killed_0.mcap"
         wait_until(
