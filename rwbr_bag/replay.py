@@ -59,6 +59,7 @@ class ReplayStats:
     loops: int = 0
     lateness_s: list[float] = field(default_factory=list)  # actual minus planned send time
     publish_s: list[float] = field(default_factory=list)  # time spent in Publisher.publish
+    reanchored: int = 0  # times the schedule was shifted after a stall (see REANCHOR_S)
 
     @property
     def total(self) -> int:
@@ -91,6 +92,10 @@ def qos_from_dict(d: dict[str, Any] | None, fallback_topic: str) -> Any:
         if t.name == fallback_topic:
             return to_rclpy(t.qos)
     return to_rclpy(QosSpec())
+
+
+#: lateness after which the schedule is shifted rather than caught up (s)
+REANCHOR_S = 0.02
 
 
 def prefetch(source: Iterator[BagMessage], ahead: int = PREFETCH) -> Iterator[BagMessage]:
@@ -241,6 +246,12 @@ def run_replay(opts: ReplayOptions) -> ReplayStats:
                 done = time.monotonic()
                 stats.lateness_s.append(done - target)
                 stats.publish_s.append(done - woke)
+                if done - target > REANCHOR_S:
+                    # a stall (the first send of a new publisher took ~0.3 s here): shift the
+                    # schedule instead of bursting the backlog out, so the spacing stays true
+                    t0 += done - target
+                    next_clock += done - target
+                    stats.reanchored += 1
                 stats.published[m.topic] += 1
             gc.enable()
             sys.setswitchinterval(switch)
@@ -272,6 +283,7 @@ def format_stats(stats: ReplayStats) -> str:
         f"{p99:.3f} ms, max {late_max:.3f} ms (message {worst}); publish() p99 "
         f"{_p99(stats.publish_s) * 1e3:.3f} ms"
         + (f", {stats.clock_published} /clock" if stats.clock_published else "")
+        + (f", schedule shifted {stats.reanchored}x after stalls" if stats.reanchored else "")
     ]
     lines += [f"  {name}: {n}" for name, n in stats.published.items()]
     return "\n".join(lines)

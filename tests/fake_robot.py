@@ -45,6 +45,7 @@ def main() -> int:
     max_phi = 0.0
     t0 = time.monotonic()
     k = 0
+    injected = False
     while True:
         now = time.monotonic()
         while True:
@@ -71,7 +72,11 @@ def main() -> int:
         st = plant.state
         seq += 1
         pkt = StatePacket(seq, time.monotonic_ns(), st.phi, st.phi_dot, st.theta, st.theta_dot, tau)
-        if k == 20:  # bad packets: malformed, out of order, stale
+
+        if started and not injected and counts["cmd"] >= 10:
+            # bad packets, once the bridge is surely receiving (it answers): malformed, out of
+            # order, stale
+            injected = True
             tx.sendto(b"\x00" * 7, dest)
             tx.sendto(pack_state(StatePacket(seq - 5, pkt.t_ns, *[0.0] * 5)), dest)
             tx.sendto(pack_state(StatePacket(seq, pkt.t_ns - 10**9, 0.0, 0.0, 0.0, 0.0, 0.0)), dest)

@@ -60,7 +60,8 @@ def test_graph_run_is_recorded_completely(tmp_path):
     assert counts[IMU.name] == counts[WHEEL_STATE.name] == counts[CLOCK.name]
     # the controller publishes one command and one telemetry per state sample it answers
     assert counts[CONTROL_TELEMETRY.name] == counts[WHEEL_EFFORT_CMD.name]
-    assert counts[GAIN_CORRECTION.name] == counts[LEARNER_TELEMETRY.name]
+    # (the learner re-sends its last correction when the simulator waits on it)
+    assert counts[GAIN_CORRECTION.name] >= counts[LEARNER_TELEMETRY.name]
 
     def distinct_stamps(topic: str) -> set[int]:
         with AnyReader([bag]) as r:
