@@ -100,10 +100,8 @@ class ReplayPolicyIteration:
         self.samples: deque[tuple[float, float, float, float, float]] = deque()
         self.env_hist: deque[tuple[float, float]] = deque()
         self.theta = np.array([0.0, 0.0, 0.6, 1.6])  # plain TSMC until the first iteration
-        self.theta_index = -1
         self.env = 0.0
         self.iteration = 0
-        self.ticks = 0
         self.last_refit = -math.inf
         self._pending: str | None = None
         self.last_improve_ms = 0.0
@@ -117,15 +115,12 @@ class ReplayPolicyIteration:
         self.improvement = 0.0
         self.w_c = np.zeros(7)
         self.residual = math.nan
-        self.t_first = math.nan
         self.last_update_ms = 0.0
 
     def observe(self, sample: ControlSample) -> bool:
         if not sample.is_finite() or (self.samples and sample.t <= self.samples[-1][0]):
             self.samples_rejected += 1
             return False
-        if math.isnan(self.t_first):
-            self.t_first = sample.t
         self.samples.append((sample.t, sample.x1, sample.x2, sample.s, sample.u))
         horizon = self.cfg.window + 1.0
         while self.samples and self.samples[0][0] < sample.t - horizon:
@@ -138,7 +133,6 @@ class ReplayPolicyIteration:
         latest), so the correction is out before the heavy work and the result is the same."""
         self.improve()
         t0 = time.perf_counter()
-        self.ticks += 1
         if self.samples:
             _, x1, _, s, _ = self.samples[-1]
             a = min(1.0, self.dt / self.cfg.env_tau)
@@ -322,7 +316,6 @@ class ReplayPolicyIteration:
         ):
             self.improvement = float(1.0 - costs[best] / current) if np.isfinite(current) else 1.0
             self.theta = cand[best].copy()
-            self.theta_index = best
             self.last_cost = float(costs[best])
         else:
             self.improvement = 0.0
