@@ -52,7 +52,7 @@ from rwbr_tools.loop_stats import LoopStats
 from rwbr_tools.ros_node import create_diagnostics, monotonic, run_node, steady_clock
 from rwbr_tools.ros_params import SIM_SCHEMA, BoundParams
 
-SPIN_S = 0.0003  # s of busy wait before a deadline of the real-time loop thread
+SPIN_S = 0.0001  # s of busy wait before a deadline of the real-time loop thread
 RESEND_S = 0.02
 #: Settings that define the time base; they are read at start only.
 FROZEN = (
