@@ -13,7 +13,6 @@ radp_learner:
       warmup: 2.0
       tail: 2.0
       env_tau: 0.2
-      robust_memory: true
       eval_chunks: 4
       switch_margin: 0.01
       safety_x1:

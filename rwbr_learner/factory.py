@@ -32,7 +32,6 @@ class LearnerConfig:
     warmup: float = 2.0  # s of data before the first policy iteration (adp, irl)
     tail: float = 2.0  # s: adp replay continues past the data with d* held at its recent mean
     env_tau: float = 0.2  # s: time constant of the |s| envelope the adp actor schedules on
-    robust_memory: bool = True  # adp: also replay the costliest past window (robustness)
     eval_chunks: int = 4  # adp: learner ticks one policy evaluation is spread over
     switch_margin: float = 0.01  # adp: switch policy only if it is this much (relative) better
     safety_x1: tuple[float, float] = (0.25, 0.45)  # rad: kappa floor rises to 0 over this |x1|

@@ -28,7 +28,6 @@ from __future__ import annotations
 import math
 import time
 from collections import deque
-from dataclasses import dataclass
 
 import numpy as np
 
@@ -37,22 +36,6 @@ from rwbr_learner.base import ControlSample, LearnerOutput
 from rwbr_learner.bases import critic_basis
 from rwbr_learner.factory import LearnerConfig
 from rwbr_learner.replay import ReplayRun, schedule_kappa
-
-
-@dataclass(frozen=True)
-class Segment:
-    """A window of recorded data ready for replay: start state, d* sequence, its cost rate."""
-
-    x1_0: float
-    x2_0: float
-    d_star: np.ndarray
-    dt: float
-    every: int
-    env0: float
-    t_end: float
-    t_start: float
-    cost_rate: float
-
 
 #: Breakpoints (e0, e1) of the actor's schedule on the |s| envelope.
 BREAKPOINTS: tuple[tuple[float, float], ...] = ((0.05, 0.3), (0.2, 0.8), (0.6, 1.6), (1.2, 2.5))
@@ -105,9 +88,7 @@ class ReplayPolicyIteration:
         self.last_refit = -math.inf
         self._pending: str | None = None
         self.last_improve_ms = 0.0
-        self._job: list[ReplayRun] | None = None
-        self._recent: deque[Segment] = deque()
-        self.memory: Segment | None = None
+        self._job: ReplayRun | None = None
         self._job_steps = 0
         self._job_data: tuple[np.ndarray, ...] = ()
         self.samples_rejected = 0
@@ -230,81 +211,40 @@ class ReplayPolicyIteration:
         recent = float(np.mean(d_star[-max(1, round(0.2 / dt_c)) :]))
         d_star = np.concatenate((d_star, np.full(n_tail, recent)))
         cand = np.vstack((self.grid, self.theta[None, :]))
-        q1, q2 = self.q_diag
-        now = Segment(
+        # The evaluation is spread over ``eval_chunks`` learner ticks (same data snapshot), so
+        # that no single tick of the 25 Hz loop carries the whole replay.
+        self._job = ReplayRun(
             x1[0],
             x2[0],
             d_star,
             dt_c,
             every,
+            self.gains,
+            cand,
+            alpha,
             env0,
-            float(t[-1]),
-            float(t[0]),
-            float(np.mean(q1 * x1**2 + q2 * x2**2 + self.r * u**2)),
+            self.q_diag,
+            self.r,
+            self.cfg.fall_angle,
+            self._floor_spec(),
         )
-        self._remember(now)
-        # The remembered window joins only when it was harder than the present one: the policy
-        # must then also cope with the worst disturbance seen so far.
-        harder = self.memory is not None and self.memory.cost_rate > now.cost_rate
-        segments = [now, self.memory] if harder and self.memory is not None else [now]
-        # The evaluation is spread over ``eval_chunks`` learner ticks (same data snapshot), so
-        # that no single tick of the 25 Hz loop carries the whole replay.
-        self._job = [
-            ReplayRun(
-                seg.x1_0,
-                seg.x2_0,
-                seg.d_star,
-                seg.dt,
-                seg.every,
-                self.gains,
-                cand,
-                alpha,
-                seg.env0,
-                self.q_diag,
-                self.r,
-                self.cfg.fall_angle,
-                self._floor_spec(),
-            )
-            for seg in segments
-        ]
         self._job_steps = math.ceil(len(d_star) / self.cfg.eval_chunks)
         self._job_data = (t, x1, x2, u)
         self._advance_job()
-
-    def _remember(self, now: Segment) -> None:
-        """Robust memory: the costliest past window that no longer overlaps the current one."""
-        if not self.cfg.robust_memory:
-            return
-        self._recent.append(now)
-        while self._recent and self._recent[0].t_end <= now.t_start:
-            old = self._recent.popleft()
-            if self.memory is None or old.cost_rate > self.memory.cost_rate:
-                self.memory = old
 
     def _advance_job(self) -> None:
         job = self._job
         if job is None:
             return
-        for run in job:
-            run.advance(self._job_steps)
-        if not all(run.done for run in job):
+        job.advance(self._job_steps)
+        if not job.done:
             return
         self._job = None
-        self._select(np.vstack([run.costs() for run in job]))
+        self._select(job.costs())
         self._fit_critic(*self._job_data)
 
-    def _select(self, seg_costs: np.ndarray) -> None:
-        """Pick the policy from replayed costs (one row per segment, last column = current).
-
-        With a robust memory there are two segments; each is normalised by its best candidate
-        so that the quiet present and the costly remembered past weigh alike.
-        """
-        if seg_costs.shape[0] == 1:
-            all_costs = seg_costs[0]
-        else:
-            finite = np.where(np.isfinite(seg_costs), seg_costs, np.nan)
-            best_per_seg = np.nanmin(finite, axis=1, keepdims=True)
-            all_costs = (seg_costs / best_per_seg).sum(axis=0)
+    def _select(self, all_costs: np.ndarray) -> None:
+        """Pick the policy from the replayed costs (last entry: the current policy)."""
         costs, current = all_costs[:-1], all_costs[-1]
         cand = self.grid
         # Robustness prior for ties (a window without large |s| says nothing about hi): prefer
