@@ -52,6 +52,7 @@ from rwbr_tools.loop_stats import LoopStats
 from rwbr_tools.ros_node import create_diagnostics, monotonic, run_node, steady_clock
 from rwbr_tools.ros_params import SIM_SCHEMA, BoundParams
 
+CATCH_UP_S = 0.2  # wall s of lag that sim time catches up on; beyond, the lag is dropped
 SPIN_S = 0.0001  # s of busy wait before a deadline of the real-time loop thread
 RESEND_S = 0.02
 #: Settings that define the time base; they are read at start only.
@@ -324,7 +325,7 @@ class SimNode(Node):
                 sim_t = self.k * self.dt
                 if sim_t > allowed:
                     return
-                if allowed - sim_t > 0.05 * speed:  # far behind (load, waiting): drop backlog
+                if allowed - sim_t > CATCH_UP_S * speed:  # far behind (a stall): drop backlog
                     self._wall0 = now - sim_t / speed
             self.stats.tick(now)
             self._step()
