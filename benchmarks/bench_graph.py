@@ -24,6 +24,12 @@ def main() -> int:
     ap.add_argument("--controller", default="rs-tsmc")
     ap.add_argument("--case", type=int, default=1)
     ap.add_argument("--domain-id", type=int, default=os.getpid() % 100 + 100)
+    ap.add_argument(
+        "--sim-loop",
+        choices=("thread", "timer"),
+        default="thread",
+        help="plant_sim real-time stepping (parameter loop)",
+    )
     args = ap.parse_args()
     s = run_up(
         UpOptions(
@@ -32,6 +38,7 @@ def main() -> int:
             duration=args.duration,
             domain_id=args.domain_id,
             status=False,
+            extra={"plant_sim": {"loop": args.sim_loop}},
         )
     )
     t = s["timing"]
