@@ -109,28 +109,42 @@ class Learner(Protocol):
         ...
 
 
+class SampleGate:
+    """Admits a telemetry sample only if it is finite and newer than the last one admitted;
+    counts the others. Every learner core observes through one."""
+
+    def __init__(self) -> None:
+        self.rejected = 0
+        self.last_t = -math.inf
+
+    def accept(self, sample: ControlSample) -> bool:
+        """True (and remember its time) for a good sample; False (counted) otherwise."""
+        if not sample.is_finite() or sample.t <= self.last_t:
+            self.rejected += 1
+            return False
+        self.last_t = sample.t
+        return True
+
+
 class NullLearner:
     """Plain TSMC: always kappa = 0. Used for mode ``tsmc`` so every mode has a learner."""
 
     mode = "tsmc"
 
     def __init__(self) -> None:
-        self.samples_rejected = 0
+        self.gate = SampleGate()
 
     def observe(self, sample: ControlSample) -> bool:
-        if not sample.is_finite():
-            self.samples_rejected += 1
-            return False
-        return True
+        return self.gate.accept(sample)
 
     def tick(self, t: float) -> LearnerOutput:
-        return LearnerOutput((0.0, 0.0), {"t": t, "samples_rejected": self.samples_rejected})
+        return LearnerOutput((0.0, 0.0), {"t": t, "samples_rejected": float(self.gate.rejected)})
 
     def improve(self) -> None:
         return None
 
     def reset(self) -> None:
-        self.samples_rejected = 0
+        self.gate = SampleGate()
 
     def state_dict(self) -> dict[str, list[float]]:
         return {}

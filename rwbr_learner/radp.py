@@ -36,7 +36,7 @@ from collections import deque
 import numpy as np
 
 from rwbr_control.tsmc import KappaBounds, TsmcGains
-from rwbr_learner.base import ControlSample, LearnerOutput
+from rwbr_learner.base import ControlSample, LearnerOutput, SampleGate
 from rwbr_learner.bases import actor_basis, critic_basis, kappa_from_u_adp, u_adp_interval
 from rwbr_learner.factory import LearnerConfig
 
@@ -88,13 +88,12 @@ class RadpLearner:
         self.last_refit = -math.inf
         self.iteration = 0
         self.residual = math.nan
-        self.samples_rejected = 0
+        self.gate = SampleGate()
         self.exploring = False
         self.last_update_ms = 0.0
 
     def observe(self, sample: ControlSample) -> bool:
-        if not sample.is_finite() or (self.last is not None and sample.t <= self.last.t):
-            self.samples_rejected += 1
+        if not self.gate.accept(sample):
             return False
         self.pending.append(sample)
         self.last = sample
@@ -250,6 +249,6 @@ class RadpLearner:
             "update_time_ms": self.last_update_ms,
             "iteration": float(self.iteration),
             "exploring": float(self.exploring),
-            "samples_rejected": float(self.samples_rejected),
+            "samples_rejected": float(self.gate.rejected),
             "rho": self.rho,
         }

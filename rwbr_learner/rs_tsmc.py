@@ -32,7 +32,7 @@ from collections import deque
 import numpy as np
 
 from rwbr_control.tsmc import KappaBounds, TsmcGains
-from rwbr_learner.base import ControlSample, LearnerOutput
+from rwbr_learner.base import ControlSample, LearnerOutput, SampleGate
 from rwbr_learner.bases import critic_basis
 from rwbr_learner.factory import LearnerConfig
 from rwbr_learner.replay import ReplayRun, schedule_kappa
@@ -91,7 +91,7 @@ class ReplayPolicyIteration:
         self._job: ReplayRun | None = None
         self._job_steps = 0
         self._job_data: tuple[np.ndarray, ...] = ()
-        self.samples_rejected = 0
+        self.gate = SampleGate()
         self.last_cost = math.nan
         self.improvement = 0.0
         self.w_c = np.zeros(7)
@@ -99,8 +99,7 @@ class ReplayPolicyIteration:
         self.last_update_ms = 0.0
 
     def observe(self, sample: ControlSample) -> bool:
-        if not sample.is_finite() or (self.samples and sample.t <= self.samples[-1][0]):
-            self.samples_rejected += 1
+        if not self.gate.accept(sample):
             return False
         self.samples.append((sample.t, sample.x1, sample.x2, sample.s, sample.u))
         horizon = self.cfg.window + 1.0
@@ -304,7 +303,7 @@ class ReplayPolicyIteration:
             "update_time_ms": self.last_update_ms,
             "iteration": float(self.iteration),
             "exploring": 0.0,
-            "samples_rejected": float(self.samples_rejected),
+            "samples_rejected": float(self.gate.rejected),
             "theta_lo": float(self.theta[0]),
             "theta_hi": float(self.theta[1]),
             "theta_e0": float(self.theta[2]),

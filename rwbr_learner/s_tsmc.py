@@ -17,7 +17,7 @@ import time
 import numpy as np
 
 from rwbr_control.tsmc import KappaBounds, TsmcGains, odd_pow
-from rwbr_learner.base import ControlSample, LearnerOutput
+from rwbr_learner.base import ControlSample, LearnerOutput, SampleGate
 from rwbr_learner.bases import kappa_from_u_adp, u_adp_interval
 from rwbr_learner.factory import LearnerConfig
 
@@ -49,14 +49,13 @@ class STsmcLearner:
         self.w = np.array([1.0, 0.0])
         self.last: ControlSample | None = None
         self.prev: ControlSample | None = None
-        self.samples_rejected = 0
+        self.gate = SampleGate()
         self.iteration = 0
         self.residual = math.nan
         self.last_update_ms = 0.0
 
     def observe(self, sample: ControlSample) -> bool:
-        if not sample.is_finite() or (self.last is not None and sample.t <= self.last.t):
-            self.samples_rejected += 1
+        if not self.gate.accept(sample):
             return False
         self.last = sample
         return True
@@ -104,7 +103,7 @@ class STsmcLearner:
                 "update_time_ms": self.last_update_ms,
                 "iteration": float(self.iteration),
                 "exploring": 0.0,
-                "samples_rejected": float(self.samples_rejected),
+                "samples_rejected": float(self.gate.rejected),
             },
         )
 
