@@ -6,7 +6,6 @@ import argparse
 import json
 import math
 import sys
-from dataclasses import replace
 from pathlib import Path
 
 from rwbr_tools.config import load_episode_config
@@ -130,6 +129,3 @@ def _clean(obj: object) -> object:
         if math.isinf(obj):
             return "inf" if obj > 0 else "-inf"
     return obj
-
-
-__all__ = ["register", "replace"]
