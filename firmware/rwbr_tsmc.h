@@ -1,0 +1,39 @@
+/* TSMC of eq. 5 with gain corrections kappa (eq. 9) and the kappa validity gate: the board-side
+ * twin of rwbr_control/tsmc.py (same formulas, same order of operations: it matches the Python
+ * core to 1e-12, tests/test_hw_firmware.py). Portable C99, no heap. */
+#ifndef RWBR_TSMC_H
+#define RWBR_TSMC_H
+
+#include <stdint.h>
+
+typedef struct {
+    double alpha0, beta0, alpha1, beta1; /* eq. 25 defaults: 3, 1, 2, 1 */
+    int32_t q0, p0, q1, p1;              /* 17/19, 17/19 */
+    double x1_floor;                     /* |x1| floor of d/dt x1^(q0/p0), 1e-4 */
+    double M, g, J, I2;                  /* nominal parameters (eq. 4 inverted with eq. 3) */
+    double k_min[2], k_max[2];           /* the set K of kappa (eq. 9) */
+} rwbr_tsmc_config_t;
+
+typedef struct {
+    double x1, x2, s, zeta1, zeta2, u_eq, u_tsmc, u_adp, u, tau;
+    double kappa[2]; /* kappa applied (clamped into K) */
+} rwbr_tsmc_out_t;
+
+/* A gain correction as received: applied only while |now - stamp| <= horizon. */
+typedef struct {
+    int32_t have;
+    uint64_t stamp_us;
+    double k[2];
+    double horizon_s;
+} rwbr_kappa_t;
+
+/* One TSMC sample; returns 1 if kappa had to be clamped into K, else 0. */
+int rwbr_tsmc_compute(const rwbr_tsmc_config_t *c, double phi, double phi_dot,
+                      const double kappa[2], rwbr_tsmc_out_t *out);
+
+/* The correction to apply at board time now_us (rwbr_control.tsmc_node.kappa_at): writes kappa
+ * (0, 0 when not valid) and returns 1 if valid. */
+int rwbr_kappa_at(const rwbr_kappa_t *k, const rwbr_tsmc_config_t *c, int use_learner,
+                  uint64_t now_us, double kappa[2]);
+
+#endif

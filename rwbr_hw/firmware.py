@@ -1,0 +1,298 @@
+"""The board's C library (firmware/) built with gcc and loaded with ctypes (for ``rwbr board``
+and the tests). ``build()`` compiles ``librwbr_board.so`` once per source hash into a cache
+folder; :class:`BoardLib` wraps its functions; :class:`CBoard` is one board instance with its
+four port functions given as Python callables.
+"""
+
+from __future__ import annotations
+
+import ctypes as C
+import hashlib
+import math
+import os
+import shutil
+import subprocess
+import tempfile
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+
+from rwbr_sim.params import NOMINAL_PARAMS
+from rwbr_control.tsmc import KappaBounds, TsmcGains
+
+FIRMWARE = Path(__file__).resolve().parents[1] / "firmware"
+SOURCES = ("rwbr_board.c", "rwbr_tsmc.c")
+CFLAGS = ("-std=c99", "-O2", "-Wall", "-Wextra", "-Werror", "-ffp-contract=off", "-fPIC")
+COUNTERS = (
+    "rx_frames",
+    "rx_bad_crc",
+    "rx_bad_signature",
+    "rx_malformed",
+    "rx_wrong_system",
+    "cmd_accepted",
+    "cmd_rejected",
+    "kappa_accepted",
+    "kappa_rejected",
+    "watchdog_trips",
+    "frames_sent",
+    "tx_overflow",
+    "control_steps",
+    "kappa_valid_steps",
+    "heartbeats_rx",
+)
+VALUES = ("tau", "running", "watchdog", "V_c", "V_c_effort", "kappa_valid")
+
+
+def _source_hash() -> str:
+    h = hashlib.sha256()
+    for p in sorted(FIRMWARE.rglob("*")):
+        if p.is_file() and p.suffix in (".c", ".h"):
+            h.update(str(p.relative_to(FIRMWARE)).encode())
+            h.update(p.read_bytes())
+    h.update(" ".join(CFLAGS).encode())
+    return h.hexdigest()[:16]
+
+
+def cache_dir() -> Path:
+    base = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
+    return Path(base) / "rwbr" / "firmware"
+
+
+def build(out: Path | None = None) -> Path:
+    """Compile firmware/ into a shared library (cached by source hash); returns its path."""
+    if shutil.which("gcc") is None:
+        raise FileNotFoundError("gcc is needed to build the board's C library (firmware/)")
+    lib = out or cache_dir() / f"librwbr_board-{_source_hash()}.so"
+    if lib.exists() and out is None:
+        return lib
+    lib.parent.mkdir(parents=True, exist_ok=True)
+    with tempfile.NamedTemporaryFile(dir=lib.parent, suffix=".so", delete=False) as tmp:
+        tmp_path = Path(tmp.name)
+    cmd = ["gcc", *CFLAGS, "-shared", f"-I{FIRMWARE}", "-o", str(tmp_path)]
+    cmd += [str(FIRMWARE / s) for s in SOURCES] + ["-lm"]
+    res = subprocess.run(cmd, capture_output=True, text=True)
+    if res.returncode != 0:
+        tmp_path.unlink(missing_ok=True)
+        raise RuntimeError(f"gcc failed:\n{res.stderr}")
+    os.replace(tmp_path, lib)  # atomic: parallel builders never load a half-written file
+    return lib
+
+
+class TsmcConfig(C.Structure):
+    _fields_ = [
+        ("alpha0", C.c_double),
+        ("beta0", C.c_double),
+        ("alpha1", C.c_double),
+        ("beta1", C.c_double),
+        ("q0", C.c_int32),
+        ("p0", C.c_int32),
+        ("q1", C.c_int32),
+        ("p1", C.c_int32),
+        ("x1_floor", C.c_double),
+        ("M", C.c_double),
+        ("g", C.c_double),
+        ("J", C.c_double),
+        ("I2", C.c_double),
+        ("k_min", C.c_double * 2),
+        ("k_max", C.c_double * 2),
+    ]
+
+
+class TsmcOut(C.Structure):
+    _fields_ = [
+        (n, C.c_double)
+        for n in ("x1", "x2", "s", "zeta1", "zeta2", "u_eq", "u_tsmc", "u_adp", "u", "tau")
+    ] + [("kappa", C.c_double * 2)]
+
+
+class Kappa(C.Structure):
+    _fields_ = [
+        ("have", C.c_int32),
+        ("stamp_us", C.c_uint64),
+        ("k", C.c_double * 2),
+        ("horizon_s", C.c_double),
+    ]
+
+
+class BoardConfig(C.Structure):
+    _fields_ = [
+        ("split", C.c_int32),
+        ("use_learner", C.c_int32),
+        ("signed_link", C.c_int32),
+        ("boot_id", C.c_uint32),
+        ("key", C.c_uint8 * 32),
+        ("link_id", C.c_uint8),
+        ("system_id", C.c_uint8),
+        ("component_id", C.c_uint8),
+        ("peer_system_id", C.c_uint8),
+        ("peer_component_id", C.c_uint8),
+        ("sign_ts_boot", C.c_uint64),
+        ("cmd_timeout_s", C.c_double),
+        ("control_hz", C.c_double),
+        ("heartbeat_s", C.c_double),
+        ("max_abs_tau", C.c_double),
+        ("q_diag", C.c_double * 2),
+        ("r", C.c_double),
+        ("tsmc", TsmcConfig),
+    ]
+
+
+IMU_FN = C.CFUNCTYPE(C.c_int, C.c_void_p, C.POINTER(C.c_double), C.POINTER(C.c_double))
+TORQUE_FN = C.CFUNCTYPE(None, C.c_void_p, C.c_double)
+CLOCK_FN = C.CFUNCTYPE(C.c_uint64, C.c_void_p)
+
+
+class Port(C.Structure):
+    _fields_ = [
+        ("read_imu", IMU_FN),
+        ("read_encoder", IMU_FN),
+        ("set_torque", TORQUE_FN),
+        ("clock_us", CLOCK_FN),
+        ("ctx", C.c_void_p),
+    ]
+
+
+def tsmc_config(
+    gains: TsmcGains | None = None, bounds: KappaBounds | None = None, nominal=NOMINAL_PARAMS
+) -> TsmcConfig:
+    """The C TSMC configuration of the Python core's dataclasses (defaults: eq. 25)."""
+    g = gains or TsmcGains()
+    b = bounds or KappaBounds()
+    return TsmcConfig(
+        g.alpha0,
+        g.beta0,
+        g.alpha1,
+        g.beta1,
+        g.q0,
+        g.p0,
+        g.q1,
+        g.p1,
+        g.x1_floor,
+        nominal.M,
+        nominal.g,
+        nominal.J,
+        nominal.I2,
+        (C.c_double * 2)(*b.k_min),
+        (C.c_double * 2)(*b.k_max),
+    )
+
+
+class BoardLib:
+    """The loaded library with typed functions."""
+
+    def __init__(self, path: Path | None = None) -> None:
+        self.path = path or build()
+        lib = self.lib = C.CDLL(str(self.path))
+        lib.rwbr_board_size.restype = C.c_size_t
+        lib.rwbr_board_init.argtypes = [C.c_void_p, C.POINTER(BoardConfig), C.POINTER(Port)]
+        lib.rwbr_board_init.restype = C.c_int
+        lib.rwbr_board_step.argtypes = [C.c_void_p]
+        lib.rwbr_board_receive.argtypes = [C.c_void_p, C.c_char_p, C.c_size_t]
+        lib.rwbr_board_receive.restype = C.c_int
+        lib.rwbr_board_next_frame.argtypes = [C.c_void_p, C.c_void_p, C.c_size_t]
+        lib.rwbr_board_next_frame.restype = C.c_size_t
+        lib.rwbr_board_counter.argtypes = [C.c_void_p, C.c_int]
+        lib.rwbr_board_counter.restype = C.c_uint32
+        lib.rwbr_board_value.argtypes = [C.c_void_p, C.c_int]
+        lib.rwbr_board_value.restype = C.c_double
+        lib.rwbr_tsmc_compute.argtypes = [
+            C.POINTER(TsmcConfig),
+            C.c_double,
+            C.c_double,
+            C.c_double * 2,
+            C.POINTER(TsmcOut),
+        ]
+        lib.rwbr_tsmc_compute.restype = C.c_int
+        lib.rwbr_kappa_at.argtypes = [
+            C.POINTER(Kappa),
+            C.POINTER(TsmcConfig),
+            C.c_int,
+            C.c_uint64,
+            C.c_double * 2,
+        ]
+        lib.rwbr_kappa_at.restype = C.c_int
+
+    def tsmc(
+        self, cfg: TsmcConfig, phi: float, phi_dot: float, kappa: tuple[float, float]
+    ) -> tuple[TsmcOut, bool]:
+        out = TsmcOut()
+        clamped = self.lib.rwbr_tsmc_compute(
+            C.byref(cfg), phi, phi_dot, (C.c_double * 2)(*kappa), C.byref(out)
+        )
+        return out, bool(clamped)
+
+    def kappa_at(
+        self, k: Kappa, cfg: TsmcConfig, use_learner: bool, now_us: int
+    ) -> tuple[tuple[float, float], bool]:
+        arr = (C.c_double * 2)()
+        valid = self.lib.rwbr_kappa_at(C.byref(k), C.byref(cfg), int(use_learner), now_us, arr)
+        return (arr[0], arr[1]), bool(valid)
+
+
+@dataclass
+class BoardIO:
+    """The four port functions of a board, as Python callables."""
+
+    read_imu: Callable[[], tuple[float, float] | None]
+    read_encoder: Callable[[], tuple[float, float] | None]
+    set_torque: Callable[[float], None]
+    clock_us: Callable[[], int]
+
+
+class CBoard:
+    """One rwbr_board_t of the C library driven from Python."""
+
+    def __init__(self, lib: BoardLib, cfg: BoardConfig, io: BoardIO) -> None:
+        self.lib = lib
+        self.io = io
+        self.mem = C.create_string_buffer(lib.lib.rwbr_board_size())
+        self.buf = C.create_string_buffer(512)
+
+        def imu(_ctx, a, b):  # noqa: ANN001 - ctypes callback
+            v = io.read_imu()
+            if v is None:
+                return 1
+            a[0], b[0] = v
+            return 0
+
+        def enc(_ctx, a, b):  # noqa: ANN001
+            v = io.read_encoder()
+            if v is None:
+                return 1
+            a[0], b[0] = v
+            return 0
+
+        # keep the callbacks alive as long as the board
+        self._cbs = (
+            IMU_FN(imu),
+            IMU_FN(enc),
+            TORQUE_FN(lambda _c, t: io.set_torque(t)),
+            CLOCK_FN(lambda _c: io.clock_us()),
+        )
+        self.port = Port(*self._cbs, None)
+        if lib.lib.rwbr_board_init(self.mem, C.byref(cfg), C.byref(self.port)) != 0:
+            raise ValueError("rwbr_board_init refused the configuration")
+
+    def step(self) -> list[bytes]:
+        """One sensor-loop step; the frames it queued."""
+        self.lib.lib.rwbr_board_step(self.mem)
+        return self.frames()
+
+    def frames(self) -> list[bytes]:
+        out = []
+        while True:
+            n = self.lib.lib.rwbr_board_next_frame(self.mem, self.buf, len(self.buf))
+            if n == 0:
+                return out
+            out.append(self.buf.raw[:n])
+
+    def receive(self, data: bytes) -> int:
+        return self.lib.lib.rwbr_board_receive(self.mem, data, len(data))
+
+    def counters(self) -> dict[str, int]:
+        f = self.lib.lib.rwbr_board_counter
+        return {n: int(f(self.mem, i)) for i, n in enumerate(COUNTERS)}
+
+    def value(self, name: str) -> float:
+        v = self.lib.lib.rwbr_board_value(self.mem, VALUES.index(name))
+        return float(v) if math.isfinite(v) else math.nan

@@ -1,0 +1,1 @@
+"""The rwbr MAVLink dialect (rwbr.xml) and its generated Python module (rwbr_dialect.py)."""
