@@ -68,7 +68,7 @@ def _flatten(d: dict[str, Any], prefix: str = "") -> dict[str, Any]:
 
 def learner_config(params_file: Path | None, overrides: dict[str, Any]) -> dict[str, Any]:
     """The radp_learner configuration: defaults, then the node's YAML file, then overrides."""
-    from rwbr_tools.ros_params import LEARNER_SCHEMA
+    from rwbr_learner.learner_params import LEARNER_SCHEMA
 
     values: dict[str, Any] = {}
     if params_file is not None:

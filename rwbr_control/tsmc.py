@@ -22,7 +22,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from rwbr_sim.params import NOMINAL_PARAMS, RwbrParams
+from rwbr_common.model import NOMINAL_PARAMS, RwbrParams
 
 
 def odd_pow(x: float, q: int, p: int) -> float:

@@ -43,11 +43,12 @@ from msg_defs.conversions import (
 from msg_defs.diagnostics import OK, WARN, status_msg
 from msg_defs.fields import CONTROL_FIELDS
 from msg_defs.qos import to_rclpy
+from rwbr_common.loop_stats import LoopStats
+from rwbr_common.ros_node import create_diagnostics, monotonic, run_node
+from rwbr_common.ros_params import BoundParams
+from rwbr_control.controller_params import CONTROLLER_SCHEMA
 from rwbr_control.modes import mode_index, uses_learner
 from rwbr_control.tsmc import Tsmc
-from rwbr_tools.loop_stats import LoopStats
-from rwbr_tools.ros_node import create_diagnostics, monotonic, run_node
-from rwbr_tools.ros_params import CONTROLLER_SCHEMA, BoundParams
 
 FROZEN = ("control_hz", "grid_tolerance", "executor", "diagnostics_hz")
 

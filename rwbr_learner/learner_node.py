@@ -39,11 +39,12 @@ from msg_defs.conversions import (
 from msg_defs.diagnostics import OK, WARN, status_msg
 from msg_defs.fields import LEARNER_FIELDS
 from msg_defs.qos import to_rclpy
+from rwbr_common.loop_stats import LoopStats
+from rwbr_common.ros_node import create_diagnostics, monotonic, run_node
+from rwbr_common.ros_params import BoundParams
 from rwbr_learner.base import ControlSample, Learner
 from rwbr_learner.factory import learner_from_settings
-from rwbr_tools.loop_stats import LoopStats
-from rwbr_tools.ros_node import create_diagnostics, monotonic, run_node
-from rwbr_tools.ros_params import LEARNER_SCHEMA, BoundParams
+from rwbr_learner.learner_params import LEARNER_SCHEMA
 
 FROZEN = ("learner_hz", "trigger", "executor", "diagnostics_hz")
 SAMPLE_FIELDS = (
@@ -81,7 +82,7 @@ def sample_from_values(v: dict[str, float]) -> ControlSample:
 
 
 def build_learner(cfg: dict[str, Any]) -> Learner:
-    """The learner core for a node configuration (see rwbr_tools.ros_params.LEARNER_SCHEMA)."""
+    """The learner core for a node configuration (see rwbr_common.ros_params.LEARNER_SCHEMA)."""
     return learner_from_settings(cfg)
 
 

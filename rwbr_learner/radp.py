@@ -38,7 +38,7 @@ import numpy as np
 from rwbr_control.tsmc import KappaBounds, TsmcGains
 from rwbr_learner.base import ControlSample, LearnerOutput, SampleGate
 from rwbr_learner.bases import actor_basis, critic_basis, kappa_from_u_adp, u_adp_interval
-from rwbr_learner.factory import LearnerConfig
+from rwbr_learner.config import LearnerConfig
 
 N_C, N_A = 6, 8
 

@@ -34,7 +34,7 @@ import numpy as np
 from rwbr_control.tsmc import KappaBounds, TsmcGains
 from rwbr_learner.base import ControlSample, LearnerOutput, SampleGate
 from rwbr_learner.bases import critic_basis
-from rwbr_learner.factory import LearnerConfig
+from rwbr_learner.config import LearnerConfig
 from rwbr_learner.replay import ReplayRun, schedule_kappa
 
 #: Breakpoints (e0, e1) of the actor's schedule on the |s| envelope.

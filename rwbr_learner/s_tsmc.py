@@ -19,7 +19,7 @@ import numpy as np
 from rwbr_control.tsmc import KappaBounds, TsmcGains, odd_pow
 from rwbr_learner.base import ControlSample, LearnerOutput, SampleGate
 from rwbr_learner.bases import kappa_from_u_adp, u_adp_interval
-from rwbr_learner.factory import LearnerConfig
+from rwbr_learner.config import LearnerConfig
 
 GRID = 21
 

@@ -25,6 +25,10 @@ from msg_defs import IMU, WHEEL_EFFORT_CMD, WHEEL_STATE
 from msg_defs.conversions import RejectedMessage, effort_from_msg, imu_msg, wheel_state_msg
 from msg_defs.diagnostics import OK, WARN, status_msg
 from msg_defs.qos import to_rclpy
+from rwbr_common.loop_stats import LoopStats
+from rwbr_common.ros_node import create_diagnostics, monotonic, run_node
+from rwbr_common.ros_params import BoundParams
+from rwbr_sim.hil_params import HIL_SCHEMA
 from rwbr_sim.hil_protocol import (
     BadPacket,
     CommandPacket,
@@ -32,9 +36,6 @@ from rwbr_sim.hil_protocol import (
     pack_command,
     unpack_state,
 )
-from rwbr_tools.loop_stats import LoopStats
-from rwbr_tools.ros_node import create_diagnostics, monotonic, run_node
-from rwbr_tools.ros_params import HIL_SCHEMA, BoundParams
 
 
 class HilBridge(Node):

@@ -21,8 +21,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from rwbr_common.model import TRUE_PARAMS, RwbrParams
 from rwbr_sim.disturbance import Disturbance
-from rwbr_sim.params import TRUE_PARAMS, RwbrParams
 
 
 @dataclass(frozen=True)

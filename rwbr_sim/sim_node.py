@@ -47,10 +47,11 @@ from msg_defs.conversions import (
 from msg_defs.diagnostics import ERROR, OK, WARN, status_msg
 from msg_defs.fields import SIM_FIELDS
 from msg_defs.qos import to_rclpy
+from rwbr_common.loop_stats import LoopStats
+from rwbr_common.ros_node import create_diagnostics, monotonic, run_node, steady_clock
+from rwbr_common.ros_params import BoundParams
 from rwbr_sim.plant import PlantState, RwbrPlant
-from rwbr_tools.loop_stats import LoopStats
-from rwbr_tools.ros_node import create_diagnostics, monotonic, run_node, steady_clock
-from rwbr_tools.ros_params import SIM_SCHEMA, BoundParams
+from rwbr_sim.sim_params import SIM_SCHEMA
 
 CATCH_UP_S = 0.2  # wall s of lag that sim time catches up on; beyond, the lag is dropped
 SPIN_S = 0.0001  # s of busy wait before a deadline of the real-time loop thread

@@ -18,14 +18,17 @@ from dataclasses import asdict, dataclass, field
 
 import numpy as np
 
+from rwbr_common.model import NOMINAL_PARAMS, TRUE_PARAMS, RwbrParams
+from rwbr_control.modes import MODES
 from rwbr_control.tsmc import KappaBounds, Tsmc, TsmcGains
 from rwbr_learner.base import ControlSample, Learner
-from rwbr_learner.factory import LearnerConfig, make_learner
+from rwbr_learner.config import LearnerConfig
+from rwbr_learner.factory import make_learner
 from rwbr_sim.disturbance import Disturbance
-from rwbr_sim.params import NOMINAL_PARAMS, TRUE_PARAMS, RwbrParams
 from rwbr_sim.plant import ActuatorLimits, PlantState, RwbrPlant
 
-CONTROLLERS: tuple[str, ...] = ("tsmc", "rs-tsmc", "r-tsmc", "s-tsmc")
+#: Controllers an episode can run (the controller node's modes).
+CONTROLLERS: tuple[str, ...] = MODES
 
 
 @dataclass(frozen=True)

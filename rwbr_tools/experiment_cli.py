@@ -8,8 +8,8 @@ import math
 import sys
 from pathlib import Path
 
-from rwbr_tools.config import load_episode_config
 from rwbr_tools.episode import CONTROLLERS
+from rwbr_tools.episode_settings import check_output_dir, check_output_path, load_episode_config
 from rwbr_tools.experiment import format_table, run_table
 
 
@@ -77,6 +77,8 @@ def run(args: argparse.Namespace) -> int:
         base = load_episode_config(
             None, {k: v for k, v in overrides.items() if v is not None}, base=base
         )
+        check_output_path(args.json, "--json")
+        check_output_dir(args.plots, "--plots")
     except (ValueError, OSError) as exc:
         print(f"rwbr experiment: {exc}", file=sys.stderr)
         return 2

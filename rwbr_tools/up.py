@@ -27,10 +27,10 @@ from pathlib import Path
 from typing import Any, TextIO
 
 from msg_defs import CONTROL_TELEMETRY, DIAGNOSTICS, GAIN_CORRECTION, IMU, SIM_TELEMETRY
-from rwbr_tools.ros_params import ros_args
+from rwbr_common.ros_params import ros_args
+from rwbr_control.modes import MODES
 
 REPO_ROOT = Path(__file__).resolve().parents[1]
-CONTROLLERS = ("tsmc", "rs-tsmc", "r-tsmc", "s-tsmc")
 #: module of each node executable (the names of setup.py's console scripts)
 MODULES = {
     "plant_sim": "rwbr_sim.sim_node",
@@ -63,8 +63,8 @@ class UpOptions:
     start_timeout: float = 30.0
 
     def __post_init__(self) -> None:
-        if self.controller not in CONTROLLERS:
-            raise ValueError(f"controller must be one of {CONTROLLERS}, got {self.controller!r}")
+        if self.controller not in MODES:
+            raise ValueError(f"controller must be one of {MODES}, got {self.controller!r}")
         if self.case not in (0, 1, 2):
             raise ValueError(f"case must be 0, 1 or 2, got {self.case!r}")
         if not (self.duration > 0 and math.isfinite(self.duration)):

@@ -9,6 +9,8 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from rwbr_control.modes import MODES
+
 
 def register(subparsers: Any) -> None:
     """Add the ``up`` subcommand."""
@@ -19,9 +21,7 @@ def register(subparsers: Any) -> None:
         "status line, stop everything at the end or on Ctrl-C.",
     )
     p.add_argument("--case", type=int, default=1, choices=(0, 1, 2), help="disturbance case")
-    p.add_argument(
-        "--controller", default="rs-tsmc", choices=("tsmc", "rs-tsmc", "r-tsmc", "s-tsmc")
-    )
+    p.add_argument("--controller", default="rs-tsmc", choices=MODES)
     p.add_argument("--duration", type=float, default=50.0, help="episode length, s (plant time)")
     p.add_argument(
         "--speed",

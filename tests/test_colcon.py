@@ -14,7 +14,7 @@ from pathlib import Path
 import pytest
 import yaml
 
-from rwbr_tools.ros_params import SCHEMAS
+from rwbr_tools.node_config import SCHEMAS
 
 REPO = Path(__file__).resolve().parents[1]
 NODE_EXES = ("plant_sim", "tsmc_controller", "radp_learner", "hil_bridge", "recorder")

@@ -5,8 +5,8 @@ import json
 import pytest
 
 from rwbr_tools.cli import main
-from rwbr_tools.config import load_episode_config
 from rwbr_tools.episode import EpisodeConfig, run_episode
+from rwbr_tools.episode_settings import load_episode_config
 
 
 @pytest.mark.slow

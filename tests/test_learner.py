@@ -10,7 +10,8 @@ from hypothesis import strategies as st
 from rwbr_control.tsmc import KappaBounds, TsmcGains
 from rwbr_learner.base import ControlSample
 from rwbr_learner.bases import kappa_from_u_adp, u_adp_interval
-from rwbr_learner.factory import LearnerConfig, make_learner
+from rwbr_learner.config import LearnerConfig
+from rwbr_learner.factory import make_learner
 from rwbr_learner.radp import RadpLearner
 from rwbr_tools.episode import EpisodeConfig, run_episode
 

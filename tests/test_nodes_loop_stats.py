@@ -6,7 +6,7 @@ import math
 
 import pytest
 
-from rwbr_tools.loop_stats import LoopStats, percentile
+from rwbr_common.loop_stats import LoopStats, percentile
 
 
 def test_percentile():

@@ -12,7 +12,9 @@ import yaml
 from ros_helpers import ros_env
 
 from msg_defs.conversions import imu_msg, kappa_msg
-from rwbr_tools import ros_params
+from rwbr_control.controller_params import CONTROLLER_SCHEMA
+from rwbr_learner.learner_params import LEARNER_SCHEMA
+from rwbr_tools.node_config import SCHEMAS
 
 pytestmark = pytest.mark.ros
 S = 1_000_000_000
@@ -58,7 +60,7 @@ def tel(msg):
 def test_kappa_nan_out_of_k_and_stale_never_applied(context):
     node = controller(context())
     try:
-        assert step(node, 0)  # grid starts
+        assert tel(step(node, 0))["kappa_valid"] == 0.0  # grid starts, no kappa yet
         node._on_kappa(kappa_msg(10_000_000, math.nan, 0.1, 0.1))
         node._on_kappa(kappa_msg(10_000_000, 0.9, 0.1, 0.1))  # outside K = [-0.8, 0.8]^2
         node._on_kappa(kappa_msg(10_000_000, 0.2, 0.1, -1.0))  # bad horizon
@@ -108,9 +110,9 @@ def test_bad_parameters_refused_with_the_core_reason(context):
         res = node.set_parameters([_param("mode", "pid")])[0]
         assert not res.successful and "mode" in res.reason
         res = node.set_parameters([_param("control_hz", 100.0)])[0]
-        assert not res.successful and "restart" in res.reason
+        assert not res.successful and "read-only" in res.reason
         assert node.params.config["gains"].alpha0 == 3.0
-        assert step(node, 0)  # still running
+        assert tel(step(node, 0))["x1"] == pytest.approx(0.05)  # still running
         res = node.set_parameters([_param("gains.alpha1", 2.5)])[0]
         assert res.successful and node.ctrl.gains.alpha1 == 2.5
     finally:
@@ -183,23 +185,23 @@ def test_learner_reset_mode_switch_and_weights(context, tmp_path):
 
 def test_schema_defaults_are_the_dataclass_defaults_and_config_files_match():
     from rwbr_control.tsmc import TsmcGains
-    from rwbr_learner.factory import LearnerConfig
+    from rwbr_learner.config import LearnerConfig
 
-    d = ros_params.CONTROLLER_SCHEMA.defaults()
+    d = CONTROLLER_SCHEMA.defaults()
     assert d["gains.alpha0"] == TsmcGains().alpha0
-    ld = ros_params.LEARNER_SCHEMA.defaults()
+    ld = LEARNER_SCHEMA.defaults()
     for name, v in vars(LearnerConfig()).items():
         if not isinstance(v, tuple | type(None)):
             assert ld[f"learner.{name}"] == v
     cfg_dir = Path(__file__).resolve().parents[1] / "config"
-    for schema in ros_params.SCHEMAS.values():
-        on_disk = yaml.safe_load((cfg_dir / f"{schema.node}.yaml").read_text())
-        assert on_disk == yaml.safe_load(yaml.safe_dump(schema.yaml_dict())), (
-            f"config/{schema.node}.yaml is stale: python -m rwbr_tools.ros_params "
+    for schema in SCHEMAS.values():
+        text = (cfg_dir / f"{schema.node}.yaml").read_text()
+        assert text.split("\n", 1)[1] == schema.yaml_text().strip("\n") + "\n", (
+            f"config/{schema.node}.yaml is stale: python -m rwbr_tools.node_config "
             "--write-config config"
         )
-        flat = _flatten(on_disk[schema.node]["ros__parameters"])
-        assert schema.build(flat)  # the defaults file itself builds
+        flat = _flatten(yaml.safe_load(text)[schema.node]["ros__parameters"])
+        assert schema.build(flat) == schema.build({})  # the file holds exactly the defaults
 
 
 def _flatten(d, prefix=""):

@@ -5,8 +5,8 @@ import math
 import numpy as np
 import pytest
 
+from rwbr_common.model import TRUE_PARAMS, RwbrParams
 from rwbr_sim.disturbance import CASE1_FREQS, Disturbance
-from rwbr_sim.params import TRUE_PARAMS, RwbrParams
 from rwbr_sim.plant import ActuatorLimits, PlantState, RwbrPlant
 
 

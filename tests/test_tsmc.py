@@ -5,9 +5,9 @@ import math
 from hypothesis import given
 from hypothesis import strategies as st
 
+from rwbr_common.model import NOMINAL_PARAMS
 from rwbr_control.tsmc import KappaBounds, Tsmc, TsmcGains, odd_pow
 from rwbr_sim.disturbance import Disturbance
-from rwbr_sim.params import NOMINAL_PARAMS
 from rwbr_sim.plant import PlantState, RwbrPlant
 
 

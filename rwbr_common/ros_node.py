@@ -1,6 +1,6 @@
 """rclpy plumbing shared by every rwbr node: start-up, executor loop, diagnostics, clean stop.
 
-Nodes stay thin adapters: each builds its core objects from :mod:`rwbr_tools.ros_params` and
+Nodes stay thin adapters: each builds its core objects from :mod:`rwbr_common.ros_params` and
 converts messages with :mod:`msg_defs.conversions`.
 """
 
@@ -15,7 +15,7 @@ from typing import Any
 
 from msg_defs import DIAGNOSTICS
 from msg_defs.qos import to_rclpy
-from rwbr_tools.ros_params import NodeSchema
+from rwbr_common.ros_params import NodeSchema
 
 
 def help_text(schema: NodeSchema, doc: str) -> str:
@@ -66,14 +66,21 @@ def create_diagnostics(node: Any, period_s: float, collect: Callable[[], list[An
     return node.create_timer(period_s, tick, clock=steady_clock())
 
 
+def _first_line(exc: BaseException) -> str:
+    text = str(exc).strip().splitlines()
+    return text[0] if text else type(exc).__name__
+
+
 def run_node(
     factory: Callable[[], Any], schema: NodeSchema, doc: str, argv: Sequence[str] | None = None
 ) -> int:
     """``main()`` of a node: ``--help``, rclpy.init (``--ros-args`` incl. ``--params-file``),
     the spin loop (``while rclpy.ok(): spin_once``), ``node.shutdown()`` and a clean exit.
 
-    ``factory()`` builds the node after rclpy.init; a ValueError from it (a bad parameter) is
-    reported and gives exit code 2.
+    Every start-up error -- an unreadable params file, a bad or unknown parameter
+    (:class:`StartupError`, ValueError), a file or port the node cannot use (OSError) -- is one
+    line on stderr and exit code 2, never a traceback. SIGINT and SIGTERM end the loop (rclpy's
+    signal handlers shut the context down) and the node's ``shutdown()`` still runs.
     """
     args = list(sys.argv if argv is None else argv)
     user = args[1 : args.index("--ros-args")] if "--ros-args" in args else args[1:]
@@ -83,13 +90,17 @@ def run_node(
     import rclpy
     from rclpy.executors import ExternalShutdownException
 
-    rclpy.init(args=args)
+    try:
+        rclpy.init(args=args)
+    except RuntimeError as exc:  # rcl's own: e.g. "Couldn't parse params file"
+        print(f"{schema.node}: cannot start: {_first_line(exc)}", file=sys.stderr)
+        return 2
     node = None
     try:
         try:
             node = factory()
-        except ValueError as exc:
-            print(f"{schema.node}: invalid parameters: {exc}", file=sys.stderr)
+        except (ValueError, OSError) as exc:
+            print(f"{schema.node}: cannot start: {_first_line(exc)}", file=sys.stderr)
             return 2
         apply_rt_priority(schema.node, int(node.params.config.get("rt_priority", 0)))
         executor = make_executor(node.params.config["executor"])

@@ -1,0 +1,1 @@
+"""The floor of rwbr: model parameters, settings, loop statistics and ROS node helpers."""

@@ -1,0 +1,43 @@
+"""ROS parameters of ``tsmc_controller``: the TSMC gains of eq. 5 (eq. 25), the set K of
+Assumption 2, the nominal model of eq. 2 and the node's own settings."""
+
+from __future__ import annotations
+
+import math
+
+from rwbr_common.model import NOMINAL_PARAMS
+from rwbr_common.ros_params import (
+    COMMON_SCALARS,
+    NodeSchema,
+    Scalar,
+    one_of,
+    positive,
+    positive_or_inf,
+    q_diag_check,
+)
+from rwbr_control.modes import MODES
+from rwbr_control.tsmc import KappaBounds, TsmcGains
+
+CONTROLLER_SCHEMA = NodeSchema(
+    node="tsmc_controller",
+    groups={"gains": TsmcGains(), "bounds": KappaBounds(), "nominal": NOMINAL_PARAMS},
+    scalars={
+        "mode": Scalar("rs-tsmc", "controller mode", one_of("mode", MODES)),
+        "control_hz": Scalar(50.0, "control rate", positive("control_hz")),
+        "grid_tolerance": Scalar(
+            0.002,
+            "s: a sample this early still triggers the step of the next control instant "
+            "(keep it below half the sensor period)",
+            positive("grid_tolerance"),
+        ),
+        "state_timeout": Scalar(
+            0.05, "s: an IMU sample older than this is stale: no command", positive("state_timeout")
+        ),
+        "max_abs_phi": Scalar(
+            math.pi, "rad: IMU roll beyond this is rejected", positive_or_inf("max_abs_phi")
+        ),
+        "q_diag": Scalar((1.0, 1.0), "Q = diag(q1, q2) of eq. 11", q_diag_check),
+        "r": Scalar(1.0, "R of eq. 11", positive("r")),
+        **COMMON_SCALARS,
+    },
+)

@@ -1,0 +1,68 @@
+"""Settings of every learner core (:class:`LearnerConfig`), validated on construction."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+#: Learner update rules: ``adp`` (ours, rs-tsmc default: policy iteration by replay), ``irl``
+#: (off-policy integral RL by batch least squares, as robust ADP [27]; r-tsmc) and ``paper``
+#: (eqs. 23-24 integrated as printed, errata fixed).
+UPDATES: tuple[str, ...] = ("adp", "irl", "paper")
+
+
+@dataclass(frozen=True)
+class LearnerConfig:
+    """Settings of every learner core (defaults: eq. 25 where the paper gives a value)."""
+
+    update: str = "adp"
+    lambda1: float = 0.2  # critic gain of eq. 23 (paper update)
+    lambda2: float = 0.1  # actor gain of eq. 24 (paper update)
+    explore_std: float = 0.3  # std of the exploration added to kappa (irl, paper updates)
+    explore_until: float = 20.0  # s: exploration stops after this time (0: never explore)
+    window: float = 10.0  # s of recorded data the policy evaluation uses (adp, irl)
+    refit_period: float = 2.0  # s between two policy iterations (adp, irl)
+    pi_iterations: int = 3  # policy-iteration sweeps per refit (irl)
+    warmup: float = 2.0  # s of data before the first policy iteration (adp, irl)
+    tail: float = 2.0  # s: adp replay continues past the data with d* held at its recent mean
+    env_tau: float = 0.2  # s: time constant of the |s| envelope the adp actor schedules on
+    eval_chunks: int = 4  # adp: learner ticks one policy evaluation is spread over
+    switch_margin: float = 0.01  # adp: switch policy only if it is this much (relative) better
+    safety_x1: tuple[float, float] = (0.25, 0.45)  # rad: kappa floor rises to 0 over this |x1|
+    safety_kappa: float = 0.0  # adp: the kappa floor's value at safety_x1[1] and beyond
+    fall_angle: float = 1.0471975511965976  # rad: replayed |x1| past this costs infinity
+    ridge: float = 1e-3  # Tikhonov regularisation of every least-squares fit
+    max_weight_norm: float = 1e3  # weights are scaled back to this norm (boundedness)
+    seed: int = 0
+
+    def __post_init__(self) -> None:
+        if self.update not in UPDATES:
+            raise ValueError(f"learner update must be one of {UPDATES}, got {self.update!r}")
+        positive = (
+            "lambda1",
+            "lambda2",
+            "window",
+            "ridge",
+            "max_weight_norm",
+            "env_tau",
+            "refit_period",
+        )
+        for name in positive:
+            v = getattr(self, name)
+            if not (math.isfinite(v) and v > 0):
+                raise ValueError(f"learner {name} must be finite and > 0, got {v!r}")
+        for name in ("explore_std", "explore_until"):
+            v = getattr(self, name)
+            if not (math.isfinite(v) and v >= 0):
+                raise ValueError(f"learner {name} must be finite and >= 0, got {v!r}")
+        if self.eval_chunks < 1:
+            raise ValueError(f"learner eval_chunks must be >= 1, got {self.eval_chunks!r}")
+        if self.pi_iterations < 1:
+            raise ValueError(f"learner pi_iterations must be >= 1, got {self.pi_iterations!r}")
+        for name in ("warmup", "tail", "env_tau", "switch_margin", "fall_angle"):
+            v = getattr(self, name)
+            if not (math.isfinite(v) and v >= 0):
+                raise ValueError(f"learner {name} must be finite and >= 0, got {v!r}")
+        lo, hi = self.safety_x1
+        if not (0.0 <= lo < hi):
+            raise ValueError(f"learner safety_x1 must be 0 <= lo < hi, got {self.safety_x1!r}")

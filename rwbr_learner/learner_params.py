@@ -1,0 +1,46 @@
+"""ROS parameters of ``radp_learner``: LearnerConfig, the controller's gains and K (the learner
+needs them to replay policies), the nominal model and the node's own settings."""
+
+from __future__ import annotations
+
+from rwbr_common.model import NOMINAL_PARAMS
+from rwbr_common.ros_params import (
+    COMMON_SCALARS,
+    NodeSchema,
+    Scalar,
+    one_of,
+    positive,
+    q_diag_check,
+)
+from rwbr_control.modes import MODES
+from rwbr_control.tsmc import KappaBounds, TsmcGains
+from rwbr_learner.config import LearnerConfig
+
+LEARNER_SCHEMA = NodeSchema(
+    node="radp_learner",
+    groups={
+        "learner": LearnerConfig(),
+        "gains": TsmcGains(),
+        "bounds": KappaBounds(),
+        "nominal": NOMINAL_PARAMS,
+    },
+    scalars={
+        "mode": Scalar("rs-tsmc", "controller mode the learner serves", one_of("mode", MODES)),
+        "learner_hz": Scalar(25.0, "learner rate", positive("learner_hz")),
+        "kappa_horizon": Scalar(
+            0.1, "s: validity horizon z of each published kappa", positive("kappa_horizon")
+        ),
+        "trigger": Scalar(
+            "samples",
+            "samples: tick on the telemetry of each learner instant; "
+            "timer: tick on a timer of the node clock",
+            one_of("trigger", ("samples", "timer")),
+        ),
+        "q_diag": Scalar((1.0, 1.0), "Q = diag(q1, q2) of eq. 11", q_diag_check),
+        "r": Scalar(1.0, "R of eq. 11", positive("r")),
+        "weights_file": Scalar("", "JSON weights: loaded at start if it exists, saved on exit"),
+        "save_on_shutdown": Scalar(True, "save weights to weights_file on shutdown"),
+        "reset_learner": Scalar(0, "change the value to reset the learner's weights"),
+        **COMMON_SCALARS,
+    },
+)
