@@ -1,8 +1,8 @@
 """Recorder benchmark: sustained zero-loss throughput and bag bytes per minute of a standard run.
 
-Starts the ``recorder`` and the test publisher (``tests/fixtures_publisher.py``: every msg_defs
-topic except /diagnostics at its nominal rate times a scale) as separate processes over DDS, on
-a private ROS domain, and compares what was published with what the bag holds.
+Starts the ``recorder`` and the test publisher (``tests/support/fixtures_publisher.py``: every
+msg_defs topic except /diagnostics at its nominal rate times a scale) as separate processes
+over DDS, on a private ROS domain, and compares what was published with what the bag holds.
 
     .venv/bin/python benchmarks/bench_recorder.py [--standard-s 10] [--scales 1 5 10 20 40]
 
@@ -19,14 +19,14 @@ import tempfile
 from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[1]
-sys.path[:0] = [str(REPO), str(REPO / "tests")]
+sys.path[:0] = [str(REPO), str(REPO / "tests" / "support")]
 
 from ros_helpers import RosSession  # noqa: E402
 
 from msg_defs import DIAGNOSTICS  # noqa: E402
 from rwbr_bag.metadata import read_metadata  # noqa: E402
 
-PUBLISHER = REPO / "tests" / "fixtures_publisher.py"
+PUBLISHER = REPO / "tests" / "support" / "fixtures_publisher.py"
 
 
 def run(tmp: Path, scale: float, duration: float) -> dict[str, float]:

@@ -56,7 +56,6 @@ def test_protocol_round_trip_and_rejections():
 @pytest.mark.ros
 @pytest.mark.slow
 def test_hil_bridge_balances_fake_robot(tmp_path):
-    pytest.importorskip("rwbr_learner.radp")
     state_port, cmd_port = _free_port(), _free_port()
     ros = RosSession(tmp_path)
     spin = None
@@ -81,7 +80,8 @@ def test_hil_bridge_balances_fake_robot(tmp_path):
         )
         out = tmp_path / "robot.json"
         robot = ros.start_script(
-            REPO_ROOT / "tests" / "fake_robot.py", [str(state_port), str(cmd_port), "6", str(out)]
+            REPO_ROOT / "tests" / "support" / "fake_robot.py",
+            [str(state_port), str(cmd_port), "6", str(out)],
         )
         spin.spin_until(lambda: not robot.running(), 60, "the fake robot's episode")
         assert robot.wait(5) == 0, robot.output()

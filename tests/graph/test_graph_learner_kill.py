@@ -19,7 +19,6 @@ PERIOD = 0.02
 
 
 def test_learner_killed_and_restarted(tmp_path):
-    pytest.importorskip("rwbr_learner.radp")
     ros = RosSession(tmp_path)
     spin = None
     try:

@@ -24,7 +24,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-REPO_ROOT = Path(__file__).resolve().parents[1]
+REPO_ROOT = Path(__file__).resolve().parents[2]
 DOMAIN_FIRST, DOMAIN_COUNT = 100, 100
 DISCOVERY_TIMEOUT_S = 10.0
 _counter = itertools.count()

@@ -87,7 +87,7 @@ def test_select_topics() -> None:
     assert IMU.name not in [t.name for t in select_topics(None, exclude=["/rwbr/imu"])]
     with pytest.raises(KeyError):
         select_topics(["/nope"])
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match="nope"):
         select_topics(["/nope/*"])
 
 

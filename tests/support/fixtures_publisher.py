@@ -1,7 +1,7 @@
 """Test publisher: known messages on the msg_defs topics with known counts and stamps.
 
-Run as a script (``python tests/fixtures_publisher.py --help``). Publishes every msg_defs topic
-except /diagnostics (the recorder publishes its own there) at ``rate_scale`` times its nominal
+Run as a script (``python tests/support/fixtures_publisher.py --help``). Publishes every
+msg_defs topic except /diagnostics (the recorder publishes its own there) at ``rate_scale`` times its nominal
 rate (/clock at 100 Hz) for ``duration`` seconds, after every publisher has matched a
 subscription. Message ``i`` of a topic has stamp ``BASE_NS + i * period`` and values derived from
 ``i`` (see :func:`make_message`), so a reader can check every message by content. On exit it waits
@@ -19,7 +19,7 @@ import time
 from pathlib import Path
 from typing import Any
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
 
 from msg_defs import DIAGNOSTICS, TOPICS, TopicSpec
 from msg_defs.fields import CONTROL_FIELDS, LEARNER_FIELDS, SIM_FIELDS

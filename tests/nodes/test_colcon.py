@@ -16,7 +16,7 @@ import yaml
 
 from rwbr_tools.node_config import SCHEMAS
 
-REPO = Path(__file__).resolve().parents[1]
+REPO = Path(__file__).resolve().parents[2]
 NODE_EXES = ("plant_sim", "tsmc_controller", "radp_learner", "hil_bridge", "recorder")
 
 
@@ -28,8 +28,7 @@ def _console_scripts() -> dict[str, str]:
 @pytest.fixture(scope="module")
 def install(tmp_path_factory) -> Path:
     colcon = shutil.which("colcon") or str(Path(sys.prefix) / "bin" / "colcon")
-    if not Path(colcon).exists():
-        pytest.skip("colcon is missing: pip install colcon-common-extensions colcon-ros")
+    assert Path(colcon).exists(), "colcon is pinned in requirements.txt: rerun scripts/setup.sh"
     base = tmp_path_factory.mktemp("colcon")
     env = dict(os.environ, AMENT_PREFIX_PATH=sys.prefix)
     env["PATH"] = f"{Path(sys.prefix) / 'bin'}{os.pathsep}{env.get('PATH', '')}"

@@ -1,5 +1,5 @@
-"""Helpers for the node-suite tests (on top of tests/ros_helpers.py): collect messages in the
-test process, spin a probe until a condition holds, run ``rwbr up`` as a subprocess."""
+"""Helpers for the node-suite tests (on top of tests/support/ros_helpers.py): collect messages in
+the test process, spin a probe until a condition holds, run ``rwbr up`` as a subprocess."""
 
 from __future__ import annotations
 

@@ -27,5 +27,5 @@ def test_jitter_and_deadline_misses():
     assert s.deadline_misses == 1
     s.latency(0.001)
     assert s.summary()["latency_ms_p50"] == pytest.approx(1.0)
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match="period must be > 0"):
         LoopStats(0.0)

@@ -193,7 +193,7 @@ def test_schema_defaults_are_the_dataclass_defaults_and_config_files_match():
     for name, v in vars(LearnerConfig()).items():
         if not isinstance(v, tuple | type(None)):
             assert ld[f"learner.{name}"] == v
-    cfg_dir = Path(__file__).resolve().parents[1] / "config"
+    cfg_dir = Path(__file__).resolve().parents[2] / "config"
     for schema in SCHEMAS.values():
         text = (cfg_dir / f"{schema.node}.yaml").read_text()
         assert text.split("\n", 1)[1] == schema.yaml_text().strip("\n") + "\n", (

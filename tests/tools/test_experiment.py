@@ -2,6 +2,7 @@
 
 import json
 
+import numpy as np
 import pytest
 
 from rwbr_tools.cli import main
@@ -27,8 +28,16 @@ def test_rs_tsmc_never_falls_and_beats_tsmc(case, rates):
 @pytest.mark.parametrize("controller", ["r-tsmc", "s-tsmc"])
 @pytest.mark.parametrize("case", [1, 2])
 def test_baselines_run(controller, case):
-    res = run_episode(EpisodeConfig(case=case, controller=controller, duration=8.0))
-    assert res.V_c > 0 and res.series["t"].size > 0
+    cfg = EpisodeConfig(case=case, controller=controller, duration=8.0)
+    res = run_episode(cfg)
+    tsmc = run_episode(EpisodeConfig(case=case, controller="tsmc", duration=8.0))
+    # 8 s of either case: no fall, every control period recorded, the corrections applied
+    # stay inside K, and the cost is of the same order as plain TSMC's on the same run
+    assert not res.fell and res.series["t"].size == 8 * 50
+    k = np.stack([res.series["d_alpha1"], res.series["d_beta1"]])
+    assert np.all(k >= -0.8) and np.all(k <= 0.8)
+    assert 0.5 * tsmc.V_c < res.V_c < 2.0 * tsmc.V_c
+    assert res.V_c == pytest.approx(res.V_c_state + res.V_c_effort, rel=1e-12)
 
 
 def test_same_seed_same_numbers():

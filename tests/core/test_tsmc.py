@@ -80,9 +80,9 @@ def test_kappa_never_leaves_K(k1, k2, phi, rate):
 def test_bad_gains_are_refused():
     import pytest
 
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match="odd integers"):
         TsmcGains(q0=18)
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match="alpha1 must be finite and > 0"):
         TsmcGains(alpha1=-1.0)
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match="min <= max"):
         KappaBounds(k_min=(0.5, 0.0), k_max=(0.1, 0.8))

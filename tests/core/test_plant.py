@@ -95,15 +95,15 @@ def test_fall_is_detected():
     ],
 )
 def test_bad_parameters_are_refused(kwargs):
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"must (be finite and > 0|exceed I2)"):
         RwbrParams(**kwargs)
 
 
 def test_bad_inputs_are_refused():
     plant = RwbrPlant()
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match="torque command must be finite"):
         plant.step(math.nan, 0.02)
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match="dt must be > 0"):
         plant.step(0.0, 0.0)
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match="case must be 0, 1 or 2"):
         Disturbance(case=3)

@@ -14,7 +14,6 @@ pytestmark = [pytest.mark.ros, pytest.mark.slow]
 
 @pytest.mark.parametrize("case", [1, 2])
 def test_graph_matches_batch_on_sim_time(tmp_path, case):
-    pytest.importorskip("rwbr_learner.radp")
     env = ros_env(tmp_path)
     s = run_up(
         env,

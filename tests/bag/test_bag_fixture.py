@@ -10,7 +10,7 @@ from pathlib import Path
 from msg_defs import CONTROL_TELEMETRY, GAIN_CORRECTION, IMU
 from rwbr_tools.cli import main
 
-BAG = Path(__file__).resolve().parents[1] / "bags" / "fixtures" / "rs_tsmc_case2_3s"
+BAG = Path(__file__).resolve().parents[2] / "bags" / "fixtures" / "rs_tsmc_case2_3s"
 
 
 def test_fixture_bag_reads_with_rosbags():

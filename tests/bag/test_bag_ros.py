@@ -23,8 +23,8 @@ from msg_defs import DIAGNOSTICS, IMU
 
 pytestmark = pytest.mark.ros
 
-PUBLISHER = REPO_ROOT / "tests" / "fixtures_publisher.py"
-SUBSCRIBER = REPO_ROOT / "tests" / "fixtures_subscriber.py"
+PUBLISHER = REPO_ROOT / "tests" / "support" / "fixtures_publisher.py"
+SUBSCRIBER = REPO_ROOT / "tests" / "support" / "fixtures_subscriber.py"
 
 
 def _rwbr(env: dict[str, str], *args: str, timeout: float = 60.0) -> subprocess.CompletedProcess:
