@@ -29,7 +29,7 @@ setup(
             "tsmc_controller = rwbr_control.tsmc_node:main",
             "radp_learner = rwbr_learner.learner_node:main",
             "recorder = rwbr_bag.recorder_node:main",
-            "hil_bridge = rwbr_sim.hil_bridge:main",
+            "hil_bridge = rwbr_hw.bridge_node:main",
         ],
     },
 )

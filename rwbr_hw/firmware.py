@@ -6,7 +6,7 @@ four port functions given as Python callables.
 
 from __future__ import annotations
 
-import ctypes as C
+import ctypes as ct
 import hashlib
 import math
 import os
@@ -17,7 +17,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
-from rwbr_sim.params import NOMINAL_PARAMS
+from rwbr_common.model import NOMINAL_PARAMS
 from rwbr_control.tsmc import KappaBounds, TsmcGains
 
 FIRMWARE = Path(__file__).resolve().parents[1] / "firmware"
@@ -78,77 +78,77 @@ def build(out: Path | None = None) -> Path:
     return lib
 
 
-class TsmcConfig(C.Structure):
+class TsmcConfig(ct.Structure):
     _fields_ = [
-        ("alpha0", C.c_double),
-        ("beta0", C.c_double),
-        ("alpha1", C.c_double),
-        ("beta1", C.c_double),
-        ("q0", C.c_int32),
-        ("p0", C.c_int32),
-        ("q1", C.c_int32),
-        ("p1", C.c_int32),
-        ("x1_floor", C.c_double),
-        ("M", C.c_double),
-        ("g", C.c_double),
-        ("J", C.c_double),
-        ("I2", C.c_double),
-        ("k_min", C.c_double * 2),
-        ("k_max", C.c_double * 2),
+        ("alpha0", ct.c_double),
+        ("beta0", ct.c_double),
+        ("alpha1", ct.c_double),
+        ("beta1", ct.c_double),
+        ("q0", ct.c_int32),
+        ("p0", ct.c_int32),
+        ("q1", ct.c_int32),
+        ("p1", ct.c_int32),
+        ("x1_floor", ct.c_double),
+        ("M", ct.c_double),
+        ("g", ct.c_double),
+        ("J", ct.c_double),
+        ("I2", ct.c_double),
+        ("k_min", ct.c_double * 2),
+        ("k_max", ct.c_double * 2),
     ]
 
 
-class TsmcOut(C.Structure):
+class TsmcOut(ct.Structure):
     _fields_ = [
-        (n, C.c_double)
+        (n, ct.c_double)
         for n in ("x1", "x2", "s", "zeta1", "zeta2", "u_eq", "u_tsmc", "u_adp", "u", "tau")
-    ] + [("kappa", C.c_double * 2)]
+    ] + [("kappa", ct.c_double * 2)]
 
 
-class Kappa(C.Structure):
+class Kappa(ct.Structure):
     _fields_ = [
-        ("have", C.c_int32),
-        ("stamp_us", C.c_uint64),
-        ("k", C.c_double * 2),
-        ("horizon_s", C.c_double),
+        ("have", ct.c_int32),
+        ("stamp_us", ct.c_uint64),
+        ("k", ct.c_double * 2),
+        ("horizon_s", ct.c_double),
     ]
 
 
-class BoardConfig(C.Structure):
+class BoardConfig(ct.Structure):
     _fields_ = [
-        ("split", C.c_int32),
-        ("use_learner", C.c_int32),
-        ("signed_link", C.c_int32),
-        ("boot_id", C.c_uint32),
-        ("key", C.c_uint8 * 32),
-        ("link_id", C.c_uint8),
-        ("system_id", C.c_uint8),
-        ("component_id", C.c_uint8),
-        ("peer_system_id", C.c_uint8),
-        ("peer_component_id", C.c_uint8),
-        ("sign_ts_boot", C.c_uint64),
-        ("cmd_timeout_s", C.c_double),
-        ("control_hz", C.c_double),
-        ("heartbeat_s", C.c_double),
-        ("max_abs_tau", C.c_double),
-        ("q_diag", C.c_double * 2),
-        ("r", C.c_double),
+        ("split", ct.c_int32),
+        ("use_learner", ct.c_int32),
+        ("signed_link", ct.c_int32),
+        ("boot_id", ct.c_uint32),
+        ("key", ct.c_uint8 * 32),
+        ("link_id", ct.c_uint8),
+        ("system_id", ct.c_uint8),
+        ("component_id", ct.c_uint8),
+        ("peer_system_id", ct.c_uint8),
+        ("peer_component_id", ct.c_uint8),
+        ("sign_ts_boot", ct.c_uint64),
+        ("cmd_timeout_s", ct.c_double),
+        ("control_hz", ct.c_double),
+        ("heartbeat_s", ct.c_double),
+        ("max_abs_tau", ct.c_double),
+        ("q_diag", ct.c_double * 2),
+        ("r", ct.c_double),
         ("tsmc", TsmcConfig),
     ]
 
 
-IMU_FN = C.CFUNCTYPE(C.c_int, C.c_void_p, C.POINTER(C.c_double), C.POINTER(C.c_double))
-TORQUE_FN = C.CFUNCTYPE(None, C.c_void_p, C.c_double)
-CLOCK_FN = C.CFUNCTYPE(C.c_uint64, C.c_void_p)
+IMU_FN = ct.CFUNCTYPE(ct.c_int, ct.c_void_p, ct.POINTER(ct.c_double), ct.POINTER(ct.c_double))
+TORQUE_FN = ct.CFUNCTYPE(None, ct.c_void_p, ct.c_double)
+CLOCK_FN = ct.CFUNCTYPE(ct.c_uint64, ct.c_void_p)
 
 
-class Port(C.Structure):
+class Port(ct.Structure):
     _fields_ = [
         ("read_imu", IMU_FN),
         ("read_encoder", IMU_FN),
         ("set_torque", TORQUE_FN),
         ("clock_us", CLOCK_FN),
-        ("ctx", C.c_void_p),
+        ("ctx", ct.c_void_p),
     ]
 
 
@@ -172,8 +172,8 @@ def tsmc_config(
         nominal.g,
         nominal.J,
         nominal.I2,
-        (C.c_double * 2)(*b.k_min),
-        (C.c_double * 2)(*b.k_max),
+        (ct.c_double * 2)(*b.k_min),
+        (ct.c_double * 2)(*b.k_max),
     )
 
 
@@ -182,50 +182,50 @@ class BoardLib:
 
     def __init__(self, path: Path | None = None) -> None:
         self.path = path or build()
-        lib = self.lib = C.CDLL(str(self.path))
-        lib.rwbr_board_size.restype = C.c_size_t
-        lib.rwbr_board_init.argtypes = [C.c_void_p, C.POINTER(BoardConfig), C.POINTER(Port)]
-        lib.rwbr_board_init.restype = C.c_int
-        lib.rwbr_board_step.argtypes = [C.c_void_p]
-        lib.rwbr_board_receive.argtypes = [C.c_void_p, C.c_char_p, C.c_size_t]
-        lib.rwbr_board_receive.restype = C.c_int
-        lib.rwbr_board_next_frame.argtypes = [C.c_void_p, C.c_void_p, C.c_size_t]
-        lib.rwbr_board_next_frame.restype = C.c_size_t
-        lib.rwbr_board_counter.argtypes = [C.c_void_p, C.c_int]
-        lib.rwbr_board_counter.restype = C.c_uint32
-        lib.rwbr_board_value.argtypes = [C.c_void_p, C.c_int]
-        lib.rwbr_board_value.restype = C.c_double
+        lib = self.lib = ct.CDLL(str(self.path))
+        lib.rwbr_board_size.restype = ct.c_size_t
+        lib.rwbr_board_init.argtypes = [ct.c_void_p, ct.POINTER(BoardConfig), ct.POINTER(Port)]
+        lib.rwbr_board_init.restype = ct.c_int
+        lib.rwbr_board_step.argtypes = [ct.c_void_p]
+        lib.rwbr_board_receive.argtypes = [ct.c_void_p, ct.c_char_p, ct.c_size_t]
+        lib.rwbr_board_receive.restype = ct.c_int
+        lib.rwbr_board_next_frame.argtypes = [ct.c_void_p, ct.c_void_p, ct.c_size_t]
+        lib.rwbr_board_next_frame.restype = ct.c_size_t
+        lib.rwbr_board_counter.argtypes = [ct.c_void_p, ct.c_int]
+        lib.rwbr_board_counter.restype = ct.c_uint32
+        lib.rwbr_board_value.argtypes = [ct.c_void_p, ct.c_int]
+        lib.rwbr_board_value.restype = ct.c_double
         lib.rwbr_tsmc_compute.argtypes = [
-            C.POINTER(TsmcConfig),
-            C.c_double,
-            C.c_double,
-            C.c_double * 2,
-            C.POINTER(TsmcOut),
+            ct.POINTER(TsmcConfig),
+            ct.c_double,
+            ct.c_double,
+            ct.c_double * 2,
+            ct.POINTER(TsmcOut),
         ]
-        lib.rwbr_tsmc_compute.restype = C.c_int
+        lib.rwbr_tsmc_compute.restype = ct.c_int
         lib.rwbr_kappa_at.argtypes = [
-            C.POINTER(Kappa),
-            C.POINTER(TsmcConfig),
-            C.c_int,
-            C.c_uint64,
-            C.c_double * 2,
+            ct.POINTER(Kappa),
+            ct.POINTER(TsmcConfig),
+            ct.c_int,
+            ct.c_uint64,
+            ct.c_double * 2,
         ]
-        lib.rwbr_kappa_at.restype = C.c_int
+        lib.rwbr_kappa_at.restype = ct.c_int
 
     def tsmc(
         self, cfg: TsmcConfig, phi: float, phi_dot: float, kappa: tuple[float, float]
     ) -> tuple[TsmcOut, bool]:
         out = TsmcOut()
         clamped = self.lib.rwbr_tsmc_compute(
-            C.byref(cfg), phi, phi_dot, (C.c_double * 2)(*kappa), C.byref(out)
+            ct.byref(cfg), phi, phi_dot, (ct.c_double * 2)(*kappa), ct.byref(out)
         )
         return out, bool(clamped)
 
     def kappa_at(
         self, k: Kappa, cfg: TsmcConfig, use_learner: bool, now_us: int
     ) -> tuple[tuple[float, float], bool]:
-        arr = (C.c_double * 2)()
-        valid = self.lib.rwbr_kappa_at(C.byref(k), C.byref(cfg), int(use_learner), now_us, arr)
+        arr = (ct.c_double * 2)()
+        valid = self.lib.rwbr_kappa_at(ct.byref(k), ct.byref(cfg), int(use_learner), now_us, arr)
         return (arr[0], arr[1]), bool(valid)
 
 
@@ -245,17 +245,17 @@ class CBoard:
     def __init__(self, lib: BoardLib, cfg: BoardConfig, io: BoardIO) -> None:
         self.lib = lib
         self.io = io
-        self.mem = C.create_string_buffer(lib.lib.rwbr_board_size())
-        self.buf = C.create_string_buffer(512)
+        self.mem = ct.create_string_buffer(lib.lib.rwbr_board_size())
+        self.buf = ct.create_string_buffer(512)
 
-        def imu(_ctx, a, b):  # noqa: ANN001 - ctypes callback
+        def imu(_ctx, a, b):
             v = io.read_imu()
             if v is None:
                 return 1
             a[0], b[0] = v
             return 0
 
-        def enc(_ctx, a, b):  # noqa: ANN001
+        def enc(_ctx, a, b):
             v = io.read_encoder()
             if v is None:
                 return 1
@@ -270,7 +270,7 @@ class CBoard:
             CLOCK_FN(lambda _c: io.clock_us()),
         )
         self.port = Port(*self._cbs, None)
-        if lib.lib.rwbr_board_init(self.mem, C.byref(cfg), C.byref(self.port)) != 0:
+        if lib.lib.rwbr_board_init(self.mem, ct.byref(cfg), ct.byref(self.port)) != 0:
             raise ValueError("rwbr_board_init refused the configuration")
 
     def step(self) -> list[bytes]:

@@ -6,7 +6,7 @@ content (tests/test_hw_firmware.py). :class:`LinkRx` checks one datagram and ret
 frame or raises :class:`LinkError` with a counter key:
 
 - ``malformed``: not exactly one MAVLink 2 frame (length, start byte, flags, unknown message);
-- ``bad_crc``: checksum (with the dialect's CRC_EXTRA) wrong;
+- ``bad_crc``: checksum (with the dialect's CRC_EXTRA) wrong (checked first: a corrupted frame);
 - ``unsigned``: a frame without signature on a signed link;
 - ``bad_signature``: SHA-256 signature wrong (another key, altered bytes);
 - ``replay``: signing timestamp not newer than the last one of its stream (link id, system,
@@ -156,7 +156,15 @@ class LinkRx:
         if n != HEADER_LEN + plen + 2 + (SIGN_LEN if signed else 0):
             raise LinkError("malformed", f"{n} bytes for payload {plen}")
         system, component = data[5], data[6]
-        stream = ts = link_id = 0
+        try:
+            msg = self.mav.decode(bytearray(data))  # CRC (with CRC_EXTRA), payload
+        except dialect.MAVError as exc:
+            reason = "bad_crc" if "CRC" in str(exc) else "malformed"
+            raise LinkError(reason, str(exc)) from None
+        if isinstance(msg, dialect.MAVLink_unknown):
+            raise LinkError("malformed", f"unknown message id {msg.get_msgId()}")
+        stream: tuple[int, int, int] | None = None
+        ts = link_id = 0
         if self.key is not None and signed:
             link_id = data[-13]
             ts = int.from_bytes(data[-12:-6], "little")
@@ -174,18 +182,11 @@ class LinkRx:
                 raise LinkError("future_timestamp", f"{(ts - now) / 1e5:.1f} s ahead")
         elif self.key is not None and not self.allow_unsigned:
             raise LinkError("unsigned")
-        try:
-            msg = self.mav.decode(bytearray(data))
-        except dialect.MAVError as exc:
-            reason = "bad_crc" if "CRC" in str(exc) else "malformed"
-            raise LinkError(reason, str(exc)) from None
-        if isinstance(msg, dialect.MAVLink_unknown):
-            raise LinkError("malformed", f"unknown message id {msg.get_msgId()}")
         if (system, component) != self.peer:
             raise LinkError("wrong_system", f"system {system}/{component}")
-        if stream:
+        if stream is not None:
             self.streams[stream] = ts
-        return Frame(msg, data[4], system, component, bool(stream), link_id, ts)
+        return Frame(msg, data[4], system, component, stream is not None, link_id, ts)
 
 
 def unpack_header(data: bytes) -> tuple[int, int, int, int]:

@@ -15,6 +15,7 @@ import sys
 TOOL_MODULES: tuple[str, ...] = (
     "rwbr_tools.experiment_cli",
     "rwbr_tools.up_cli",
+    "rwbr_hw.cli",
     "rwbr_bag.cli",
 )
 

@@ -1,0 +1,526 @@
+"""``hil_bridge``: the graph's side of a real robot, over a signed MAVLink 2 link on UDP.
+
+Receives the board's frames on ``listen_host:listen_port`` (a reader thread) and checks each
+datagram: source address (``robot_host:robot_port``), MAVLink 2 framing and CRC, signature and
+replay (rwbr_hw.link), system id, physically possible values (``limits.*``) and the board's
+session: boot id, ordering, staleness, re-sync after a reboot or a clock step (rwbr_hw.session).
+Every refusal is counted (``rx_rejected_<reason>`` in /diagnostics) and nothing refused is
+published. An accepted state is published as sensor_msgs/Imu and JointState exactly like
+plant_sim (stamp: ROS time of receipt), and the robot's reported state as the robot telemetry on
+/rwbr/sim/telemetry (t, phi, ..., fell, V_c_state) so that ``rwbr up`` and the recorder work
+unchanged.
+
+Split ``plant``: every wheel torque command (from tsmc_controller) is validated and sent to the
+board with the board time of the state it was computed from; a command for a state older than
+``cmd_timeout``, or while the link is lost, is not sent (the board's watchdog then zeroes the
+torque). Split ``controller``: the board runs the TSMC; its control telemetry is published on
+/rwbr/control/telemetry (the contract of tsmc_controller) and every gain correction of
+/rwbr/learner/kappa is forwarded with its stamp in board time (the board applies it only while
+valid).
+
+No valid state for ``link_timeout``: the link is lost -- logged, counted, /diagnostics at once
+with level ERROR; it is back with the next valid state. A failed ``sendto`` is counted and logged
+(the bridge keeps running). Every parameter (ports, hosts, key file) is checked at start: a bad
+one is one line on stderr and exit code 2.
+"""
+
+from __future__ import annotations
+
+import math
+import random
+import socket
+import sys
+import threading
+import time
+from collections import Counter, OrderedDict
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any
+
+from diagnostic_msgs.msg import DiagnosticArray
+from geometry_msgs.msg import Vector3Stamped
+from rclpy.node import Node
+from sensor_msgs.msg import Imu, JointState
+
+from msg_defs import (
+    CONTROL_TELEMETRY,
+    DIAGNOSTICS,
+    GAIN_CORRECTION,
+    IMU,
+    SIM_TELEMETRY,
+    WHEEL_EFFORT_CMD,
+    WHEEL_STATE,
+)
+from msg_defs.conversions import (
+    RejectedMessage,
+    effort_from_msg,
+    imu_msg,
+    kappa_from_msg,
+    named_vector_msg,
+    time_to_ns,
+    wheel_state_msg,
+)
+from msg_defs.diagnostics import ERROR, OK, WARN, diagnostic_array_msg, status_msg
+from msg_defs.fields import CONTROL_FIELDS, SIM_FIELDS
+from msg_defs.qos import to_rclpy
+from rwbr_common.loop_stats import LoopStats
+from rwbr_common.ros_node import create_diagnostics, monotonic, run_node, steady_clock
+from rwbr_common.ros_params import BoundParams, StartupError
+from rwbr_hw.bridge_params import HIL_SCHEMA, resolve_host
+from rwbr_hw.keyfile import load_key
+from rwbr_hw.link import (
+    BOARD_COMPONENT,
+    BOARD_SYSTEM,
+    BRIDGE_COMPONENT,
+    BRIDGE_SYSTEM,
+    FLAG_RUNNING,
+    ROLE_BOARD,
+    ROLE_BRIDGE,
+    SPLITS,
+    LinkError,
+    LinkRx,
+    LinkTx,
+)
+from rwbr_hw.mavlink import rwbr_dialect as dialect
+from rwbr_hw.session import SessionTracker
+
+KEEP_STAMPS = 64
+
+
+@dataclass
+class _Sample:
+    boot_id: int
+    t_us: int
+    rx_mono: float
+
+
+class HilBridge(Node):
+    """MAVLink 2 (UDP) <-> ROS adapter around LinkRx / LinkTx / SessionTracker."""
+
+    def __init__(self, **kwargs: Any) -> None:
+        super().__init__("hil_bridge", **kwargs)
+        self.params = BoundParams(self, HIL_SCHEMA, None, frozen=tuple(HIL_SCHEMA.defaults()))
+        cfg = self.params.config
+        self.split = cfg["split"]
+        key = None
+        if cfg["key_file"]:
+            key = load_key(cfg["key_file"])  # KeyFileError (a ValueError): exit 2
+        elif not cfg["allow_unsigned"]:
+            raise StartupError(
+                "no key_file: give key_file:=PATH (make one with `rwbr hw keygen PATH`) "
+                "or allow_unsigned:=true for an unsigned link"
+            )
+        self.signed = key is not None
+        self.robot = (resolve_host("robot_host", cfg["robot_host"]), cfg["robot_port"])
+        listen = (resolve_host("listen_host", cfg["listen_host"]), cfg["listen_port"])
+        self.rx = LinkRx(
+            key,
+            BOARD_SYSTEM,
+            BOARD_COMPONENT,
+            allow_unsigned=key is None,
+            max_ahead_s=cfg["max_sign_ahead"],
+        )
+        self.boot_id = random.getrandbits(32)
+        self.tx = LinkTx(BRIDGE_SYSTEM, BRIDGE_COMPONENT, key, link_id=self.boot_id & 0xFF)
+        self.tracker = SessionTracker(
+            state_timeout_s=cfg["state_timeout"],
+            max_lead_s=cfg["max_lead"],
+            confirm=cfg["confirm"],
+        )
+        self.limits = cfg["limits"]
+        self.counts: Counter[str] = Counter()
+        self.stats = LoopStats(0.005)
+        self.lock = threading.Lock()
+        self.samples: OrderedDict[int, _Sample] = OrderedDict()  # published stamp -> sample
+        self.t0_mono = monotonic()
+        # link health (reader thread writes, timers read; under lock)
+        self.link_up = False
+        self.last_state_ns = 0  # ROS time of the last accepted state
+        self.last_state_mono = 0.0
+        self.events: list[tuple[str, int, float]] = []  # (kind, ROS ns, figure), last 20
+        self.last_lost_delay = math.nan
+        self.last_resync_gap = math.nan
+        self.last_resync_delay = math.nan
+        self.first_refused_ns: int | None = None  # first refused sample of a coming session
+        self.last_send_error = ""
+        # robot telemetry (reader thread only)
+        self.robot_t = 0.0
+        self.v_state = 0.0
+        self.prev: tuple[int, int, float] | None = None  # boot, t_us, q-cost of the last state
+        self.running = False
+        self.tel_period_us = round(1e6 / cfg["telemetry_hz"])
+        self.next_tel_t = 0.0
+        self.tau_cmd = math.nan
+        self.v_eff_base = 0.0  # controller split: V_c(_effort) of earlier boots of the board
+        self.v_c_base = 0.0
+        self.last_board_v = (0.0, 0.0)
+        self.tel_t0_ns: int | None = None
+
+        try:
+            self.sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+            self.sock.bind(listen)
+        except OSError as exc:
+            raise StartupError(
+                f"cannot listen on {listen[0]}:{listen[1]}: {exc.strerror or exc}"
+            ) from None
+        self.sock.settimeout(0.1)
+        self.pub_imu = self.create_publisher(Imu, IMU.name, to_rclpy(IMU.qos))
+        self.pub_wheel = self.create_publisher(
+            JointState, WHEEL_STATE.name, to_rclpy(WHEEL_STATE.qos)
+        )
+        self.pub_robot = self.create_publisher(
+            JointState, SIM_TELEMETRY.name, to_rclpy(SIM_TELEMETRY.qos)
+        )
+        self.pub_diag_now = self.create_publisher(
+            DiagnosticArray, DIAGNOSTICS.name, to_rclpy(DIAGNOSTICS.qos)
+        )
+        if self.split == "plant":
+            self.create_subscription(
+                JointState, WHEEL_EFFORT_CMD.name, self._on_cmd, to_rclpy(WHEEL_EFFORT_CMD.qos)
+            )
+        else:
+            self.pub_ctrl = self.create_publisher(
+                JointState, CONTROL_TELEMETRY.name, to_rclpy(CONTROL_TELEMETRY.qos)
+            )
+            self.create_subscription(
+                Vector3Stamped, GAIN_CORRECTION.name, self._on_kappa, to_rclpy(GAIN_CORRECTION.qos)
+            )
+        create_diagnostics(self, 1.0 / cfg["diagnostics_hz"], self._diagnostics)
+        self.create_timer(1.0 / cfg["heartbeat_hz"], self._heartbeat, clock=steady_clock())
+        self.create_timer(0.005, self._check_link, clock=steady_clock())
+        self.get_logger().info(
+            f"split {self.split}, {'signed' if self.signed else 'UNSIGNED'} link, listening on "
+            f"{listen[0]}:{listen[1]}, board at {self.robot[0]}:{self.robot[1]}"
+        )
+        self._stop = threading.Event()
+        self.thread = threading.Thread(target=self._read_loop, daemon=True)
+        self.thread.start()
+
+    # --- receiving ----------------------------------------------------------------------------
+
+    def _read_loop(self) -> None:
+        while not self._stop.is_set():
+            try:
+                data, addr = self.sock.recvfrom(2048)
+            except TimeoutError:
+                continue
+            except OSError:
+                if self._stop.is_set():
+                    return
+                self.counts["rx_socket_errors"] += 1
+                time.sleep(0.01)
+                continue
+            try:
+                self.handle_datagram(data, addr, self.get_clock().now().nanoseconds)
+            except Exception as exc:
+                self._reject("internal", f"{type(exc).__name__}: {exc}")
+
+    def _reject(self, reason: str, detail: str = "") -> bool:
+        self.counts["rx_rejected"] += 1
+        self.counts[f"rx_rejected_{reason}"] += 1
+        if reason == "internal":
+            self.get_logger().error(f"datagram handling failed: {detail}")
+        return False
+
+    def _source_ok(self, addr: tuple[str, int]) -> bool:
+        if addr[0] != self.robot[0]:
+            return False
+        return not self.params.config["check_source_port"] or addr[1] == self.robot[1]
+
+    def handle_datagram(self, data: bytes, addr: tuple[str, int], rx_ns: int) -> bool:
+        """Check one datagram and publish what it carries; False (counted) if refused."""
+        self.counts["rx_datagrams"] += 1
+        if not self._source_ok(addr):
+            return self._reject("source")
+        try:
+            frame = self.rx.decode(data)
+        except LinkError as exc:
+            return self._reject(exc.reason)
+        self.tx.observe_timestamp(frame.sign_ts)
+        m = frame.msg
+        mid = m.get_msgId()
+        if mid == dialect.MAVLINK_MSG_ID_RWBR_STATE:
+            return self._on_state(m, frame.seq, rx_ns)
+        if mid == dialect.MAVLINK_MSG_ID_RWBR_CONTROL_TELEMETRY and self.split == "controller":
+            return self._on_board_telemetry(m, frame.seq, rx_ns)
+        if mid == dialect.MAVLINK_MSG_ID_RWBR_LINK_HEARTBEAT and m.role == ROLE_BOARD:
+            return self._on_board_heartbeat(m, frame.seq)
+        return self._reject("unexpected_message")
+
+    def _on_state(self, m: Any, seq: int, rx_ns: int) -> bool:
+        bad = self.limits.violation(m.phi, m.phi_dot, m.theta, m.theta_dot, m.tau_applied)
+        if bad:
+            return self._reject("absurd", bad)
+        old_boot = self.tracker.boot_id
+        v = self.tracker.state(m.boot_id, m.t_us, rx_ns, seq)
+        if not v.accepted:
+            if (
+                v.reason in ("other_boot", "clock_step", "syncing")
+                and self.first_refused_ns is None
+            ):
+                self.first_refused_ns = rx_ns
+            return self._reject(v.reason)
+        if v.resynced or old_boot is None:
+            self._on_resync(old_boot, m.boot_id, rx_ns)
+        self.first_refused_ns = None
+        self.counts["state_received"] += 1
+        mono = monotonic()
+        self.stats.tick(mono)
+        with self.lock:
+            self.samples[rx_ns] = _Sample(m.boot_id, m.t_us, mono)
+            while len(self.samples) > KEEP_STAMPS:
+                self.samples.popitem(last=False)
+            lost = not self.link_up
+            self.link_up = True
+            self.last_state_ns, self.last_state_mono = rx_ns, mono
+        if lost and old_boot is not None:
+            self._event("link_restored", rx_ns, 0.0)
+        self.pub_imu.publish(imu_msg(rx_ns, m.phi, m.phi_dot))
+        self.pub_wheel.publish(wheel_state_msg(rx_ns, m.theta, m.theta_dot, m.tau_applied))
+        self._robot_telemetry(m, rx_ns)
+        return True
+
+    def _on_resync(self, old_boot: int | None, boot: int, rx_ns: int) -> None:
+        gap = (rx_ns - self.last_state_ns) * 1e-9 if self.last_state_ns else 0.0
+        first = self.first_refused_ns if self.first_refused_ns is not None else rx_ns
+        delay = (rx_ns - first) * 1e-9
+        if old_boot is None:
+            self._event("synced", rx_ns, delay)
+            return
+        self.counts["resyncs"] += 1
+        self.last_resync_gap, self.last_resync_delay = gap, delay
+        self.prev = None
+        self.v_c_base += self.last_board_v[0]
+        self.v_eff_base += self.last_board_v[1]
+        self.last_board_v = (0.0, 0.0)
+        self._event("resync", rx_ns, delay)
+        self.get_logger().warn(
+            f"board session {old_boot:#010x} -> {boot:#010x} (reboot or clock step): re-synced "
+            f"{delay * 1e3:.1f} ms after its first sample, {gap * 1e3:.1f} ms without state"
+        )
+
+    def _robot_telemetry(self, m: Any, rx_ns: int) -> None:
+        q1, q2 = self.params.config["q_diag"]
+        c = q1 * m.phi * m.phi + q2 * m.phi_dot * m.phi_dot
+        if not m.flags & FLAG_RUNNING and not self.running:
+            self.prev = (m.boot_id, m.t_us, c)
+            return
+        self.running = True
+        if self.prev is not None and self.prev[0] == m.boot_id:
+            dt = (m.t_us - self.prev[1]) * 1e-6
+            self.v_state += 0.5 * dt * (self.prev[2] + c)  # trapezoid, as plant_sim's V_c_state
+            self.robot_t += dt
+        self.prev = (m.boot_id, m.t_us, c)
+        if self.robot_t + 1e-9 < self.next_tel_t:
+            return
+        self.next_tel_t = self.robot_t + self.tel_period_us * 1e-6 - 1e-4
+        fall = self.params.config["fall_angle"]
+        values = {
+            "t": self.robot_t,
+            "phi": m.phi,
+            "phi_dot": m.phi_dot,
+            "theta": m.theta,
+            "theta_dot": m.theta_dot,
+            "tau_cmd": self.tau_cmd,
+            "tau_applied": m.tau_applied,
+            "fell": float(abs(m.phi) > fall),
+            "cmd_stale": float(self.counts["cmd_rejected_stale"]),
+            "cmd_rejected": float(self.counts["cmd_rejected"]),
+            "V_c_state": self.v_state,
+        }
+        self.pub_robot.publish(named_vector_msg(rx_ns, SIM_FIELDS, values))
+
+    def _on_board_telemetry(self, m: Any, seq: int, rx_ns: int) -> bool:
+        fields = (m.x1, m.x2, m.s, m.zeta2, m.u_tsmc, m.u_adp, m.u, m.tau, m.V_c, m.V_c_effort)
+        if not all(math.isfinite(x) for x in fields) or abs(m.tau) > self.limits.max_abs_tau:
+            return self._reject("absurd", "control telemetry")
+        v = self.tracker.other("telemetry", m.boot_id, m.t_us, seq)
+        if not v.accepted:
+            return self._reject(v.reason)
+        self.counts["telemetry_received"] += 1
+        with self.lock:
+            self.samples[rx_ns] = _Sample(m.boot_id, m.t_us, monotonic())
+            while len(self.samples) > KEEP_STAMPS:
+                self.samples.popitem(last=False)
+        if self.tel_t0_ns is None:
+            self.tel_t0_ns = rx_ns
+        self.last_board_v = (float(m.V_c), float(m.V_c_effort))
+        self.tau_cmd = m.tau
+        values = {
+            "t": (rx_ns - self.tel_t0_ns) * 1e-9,
+            "x1": m.x1,
+            "x2": m.x2,
+            "s": m.s,
+            "zeta1": m.s,
+            "zeta2": m.zeta2,
+            "u_tsmc": m.u_tsmc,
+            "u_adp": m.u_adp,
+            "u": m.u,
+            "tau": m.tau,
+            "d_alpha1": m.d_alpha1,
+            "d_beta1": m.d_beta1,
+            "kappa_valid": float(m.kappa_valid),
+            "V_c": self.v_c_base + m.V_c,
+            "rejected_kappa": float(m.rejected_kappa + self.counts["kappa_rejected"]),
+            "rejected_state": float(self.counts["rx_rejected"]),
+            "V_c_effort": self.v_eff_base + m.V_c_effort,
+        }
+        self.pub_ctrl.publish(named_vector_msg(rx_ns, CONTROL_FIELDS, values))
+        return True
+
+    def _on_board_heartbeat(self, m: Any, seq: int) -> bool:
+        if m.boot_id != self.tracker.boot_id:
+            self.counts["board_boot_announced"] += 1  # a new session: states confirm it
+            return True
+        self.tracker.other("heartbeat", m.boot_id, m.t_us, seq)
+        self.counts["board_heartbeats"] += 1
+        self.counts["board_rx_rejected"] = m.rx_rejected
+        if SPLITS[m.split] != self.split:
+            self.counts["board_split_mismatch"] += 1
+        return True
+
+    # --- sending ------------------------------------------------------------------------------
+
+    def _send(self, msg: Any) -> bool:
+        data = self.tx.pack(msg)
+        try:
+            self.sock.sendto(data, self.robot)
+        except OSError as exc:
+            self.counts["send_errors"] += 1
+            text = exc.strerror or str(exc)
+            if text != self.last_send_error:  # log each new kind of error once
+                self.last_send_error = text
+                self.get_logger().error(f"sendto {self.robot[0]}:{self.robot[1]} failed: {text}")
+            return False
+        self.counts["frames_sent"] += 1
+        return True
+
+    def _lookup(self, stamp_ns: int, what: str) -> _Sample | None:
+        with self.lock:
+            s = self.samples.get(stamp_ns)
+            up = self.link_up
+        if not up:
+            self.counts[f"{what}_rejected"] += 1
+            self.counts[f"{what}_rejected_link_lost"] += 1
+            return None
+        if s is None or s.boot_id != self.tracker.boot_id:
+            self.counts[f"{what}_rejected"] += 1
+            self.counts[f"{what}_rejected_unknown_state"] += 1
+            return None
+        return s
+
+    def _on_cmd(self, msg: JointState) -> None:
+        try:
+            cmd = effort_from_msg(msg, self.limits.max_abs_tau)
+        except RejectedMessage as exc:
+            self.counts["cmd_rejected"] += 1
+            self.counts[f"cmd_rejected_{exc.reason}"] += 1
+            return
+        s = self._lookup(cmd.stamp_ns, "cmd")
+        if s is None:
+            return
+        age = monotonic() - s.rx_mono
+        if age > self.params.config["cmd_timeout"]:
+            self.counts["cmd_rejected"] += 1
+            self.counts["cmd_rejected_stale"] += 1
+            return
+        self.stats.latency(age)
+        self.tau_cmd = cmd.tau
+        if self._send(self.tx.encoder.rwbr_torque_cmd_encode(s.t_us, s.boot_id, cmd.tau)):
+            self.counts["cmd_sent"] += 1
+
+    def _on_kappa(self, msg: Vector3Stamped) -> None:
+        b = self.params.config["bounds"]
+        try:
+            k = kappa_from_msg(msg, b.k_min, b.k_max)
+        except RejectedMessage as exc:
+            self.counts["kappa_rejected"] += 1
+            self.counts[f"kappa_rejected_{exc.reason}"] += 1
+            return
+        s = self._lookup(time_to_ns(msg.header.stamp), "kappa")
+        if s is None:
+            return
+        m = self.tx.encoder.rwbr_kappa_encode(s.t_us, s.boot_id, k.d_alpha1, k.d_beta1, k.horizon_s)
+        if self._send(m):
+            self.counts["kappa_sent"] += 1
+
+    def _heartbeat(self) -> None:
+        t_us = round((monotonic() - self.t0_mono) * 1e6)
+        accepted = self.counts["state_received"] + self.counts["telemetry_received"]
+        m = self.tx.encoder.rwbr_link_heartbeat_encode(
+            t_us,
+            self.boot_id,
+            accepted,
+            self.counts["rx_rejected"],
+            ROLE_BRIDGE,
+            SPLITS.index(self.split),
+        )
+        self._send(m)
+
+    # --- link health --------------------------------------------------------------------------
+
+    def _event(self, kind: str, stamp_ns: int, figure: float) -> None:
+        self.events.append((kind, stamp_ns, figure))
+        del self.events[:-20]
+        self.counts[f"event_{kind}"] += 1
+
+    def _check_link(self) -> None:
+        now = self.get_clock().now().nanoseconds
+        with self.lock:
+            if (
+                not self.link_up
+                or monotonic() - self.last_state_mono <= self.params.config["link_timeout"]
+            ):
+                return
+            self.link_up = False
+            last = self.last_state_ns
+        delay = (now - last) * 1e-9
+        self.last_lost_delay = delay
+        self.counts["link_lost"] += 1
+        self._event("link_lost", now, delay)
+        self.get_logger().error(
+            f"link lost: no valid state from {self.robot[0]}:{self.robot[1]} for "
+            f"{delay * 1e3:.0f} ms; commands stop"
+        )
+        self.pub_diag_now.publish(diagnostic_array_msg(now, self._diagnostics()))
+
+    def _diagnostics(self) -> list[Any]:
+        t = self.tracker
+        values: dict[str, object] = {
+            "link_up": self.link_up,
+            "signed": self.signed,
+            "split": self.split,
+            "board_boot_id": f"{t.boot_id:#010x}" if t.boot_id is not None else "none",
+            "frames_missing": t.frames_missing,
+            "frames_late": t.frames_late,
+            "frames_lost": t.frames_lost,
+            "last_link_lost_delay_s": self.last_lost_delay,
+            "last_resync_gap_s": self.last_resync_gap,
+            "last_resync_delay_s": self.last_resync_delay,
+        }
+        values.update(self.stats.summary())
+        values.update(sorted(self.counts.items()))
+        values["events"] = ";".join(f"{k}@{ns}:{fig:.4f}" for k, ns, fig in self.events)
+        bad = self.counts["rx_rejected"]
+        if not self.link_up:
+            level, text = ERROR, "link lost" if t.boot_id is not None else "waiting for the board"
+        elif self.counts["send_errors"]:
+            level, text = WARN, f"{self.counts['send_errors']} send errors"
+        else:
+            level, text = (WARN if bad else OK), f"link up, {bad} datagrams rejected"
+        return [status_msg("hil_bridge: link", level, text, values)]
+
+    def shutdown(self) -> None:
+        """Stop the reader thread and close the socket."""
+        self._stop.set()
+        self.thread.join(timeout=1.0)
+        self.sock.close()
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of ``hil_bridge``."""
+    return run_node(HilBridge, HIL_SCHEMA, __doc__ or "", argv)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
