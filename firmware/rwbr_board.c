@@ -97,7 +97,7 @@ static int kappa_ok(const rwbr_board_t *b, const mavlink_rwbr_kappa_t *k)
         return 0;
     }
     if (!isfinite(k->d_alpha1) || !isfinite(k->d_beta1) || !isfinite(k->horizon) ||
-        !(k->horizon > 0.0f)) {
+        !(k->horizon > 0.0)) {
         return 0;
     }
     if (k->d_alpha1 < c->k_min[0] || k->d_alpha1 > c->k_max[0] || k->d_beta1 < c->k_min[1] ||
@@ -128,6 +128,9 @@ static int dispatch(rwbr_board_t *b, const mavlink_message_t *m)
         b->last_cmd_rx_us = b->now_us;
         b->last_cmd_state_us = c.state_t_us;
         b->running = 1;
+        b->watchdog = 0;
+        b->tau = c.tau;
+        b->port.set_torque(b->port.ctx, b->tau); /* at once: no wait for the next step */
         return 1;
     }
     case MAVLINK_MSG_ID_RWBR_KAPPA: {

@@ -24,6 +24,7 @@ import heapq
 import json
 import math
 import random
+import select
 import signal
 import socket
 import sys
@@ -116,6 +117,9 @@ class Channel:
         self.n += 1
         due = now + self.delay_s + (self.rng.uniform(0, self.jitter_s) if self.jitter_s else 0.0)
         heapq.heappush(self.queue, (due, self.n, data))
+
+    def next_due(self) -> float:
+        return self.queue[0][0] if self.queue else math.inf
 
     def due(self, now: float) -> list[bytes]:
         out = []
@@ -234,6 +238,7 @@ class Emulator:
         self.fuzzer = Fuzzer(opts.key, random.Random(opts.seed + 3)) if opts.fuzz else None
         self.fuzz_left = opts.fuzz
         self.tau = 0.0
+        self.last_plant = time.monotonic()
         self.started = False
         self.boots = 0
         self.rebooted = False
@@ -305,28 +310,47 @@ class Emulator:
         except OSError:
             self.send_errors += 1  # nobody listening yet (ECONNREFUSED) and the like
 
-    def _receive(self, now: float) -> None:
+    def _advance(self, now: float) -> None:
+        """Integrate the plant up to ``now`` with the torque applied so far."""
+        dt = min(now - self.last_plant, 0.05)  # a stalled machine: do not jump
+        self.last_plant = now
+        if not self.started or dt <= 0:
+            return
+        self.plant.step(self.tau, dt)
+        if self.plant.t > 2.0:
+            self.max_phi_late = max(self.max_phi_late, abs(self.plant.state.phi))
+        if self.plant.t >= self.o.reboot_at and self.boots == 1 and not self.rebooted:
+            self.rebooted = True
+            self.down_until = now + self.o.reboot_downtime
+
+    def _read_socket(self, now: float) -> None:
         while True:
             try:
                 data, addr = self.sock.recvfrom(2048)
             except (BlockingIOError, InterruptedError):
-                break
+                return
             except OSError:  # ICMP port unreachable of an earlier send
                 continue
-            if addr == self.o.peer or addr[0] == self.o.peer[0]:
+            if addr[0] == self.o.peer[0]:
                 self.down.put(data, now)
+
+    def deliver(self, now: float) -> None:
+        """Datagrams due now reach the board (which may apply a new torque at once)."""
         board = self.board
         assert board is not None
         for data in self.down.due(now):
+            self._advance(now)
             if now >= self.down_until:
                 board.receive(data)
+        for f in self.up.due(now):
+            self._send(self.sock, f)
 
-    def tick(self, now: float, dt: float) -> None:
-        """One sensor-loop period: network in, board step, frames out, plant step."""
+    def tick(self, now: float) -> None:
+        """One sensor-loop period: plant up to now, board step, frames out."""
         o = self.o
+        self._advance(now)
         board = self.board
         assert board is not None
-        self._receive(now)
         if now < self.down_until:
             self.tau = 0.0  # the board is booting: no torque, no frames
         else:
@@ -352,13 +376,6 @@ class Emulator:
                 self.fuzz_left -= 1
         for f in self.up.due(now):
             self._send(self.sock, f)
-        if self.started and dt > 0:
-            self.plant.step(self.tau, dt)
-            if self.plant.t > 2.0:
-                self.max_phi_late = max(self.max_phi_late, abs(self.plant.state.phi))
-            if self.plant.t >= o.reboot_at and self.boots == 1 and not self.rebooted:
-                self.rebooted = True
-                self.down_until = now + o.reboot_downtime
 
     def summary(self) -> dict[str, Any]:
         board = self.board
@@ -392,6 +409,7 @@ class Emulator:
             tmp.replace(self.o.stats)
 
     def run(self) -> int:
+        """The real-time loop: sensor ticks at ``rate_hz``, datagrams handled as they arrive."""
         period = 1.0 / self.o.rate_hz
         stop = {"now": False}
 
@@ -400,20 +418,21 @@ class Emulator:
 
         signal.signal(signal.SIGINT, on_signal)
         signal.signal(signal.SIGTERM, on_signal)
-        last = time.monotonic()
-        next_tick = last
-        next_stats = last + 1.0
+        next_tick = self.last_plant = time.monotonic()
+        next_stats = next_tick + 1.0
         while not stop["now"] and self.plant.t < self.o.duration:
             now = time.monotonic()
-            if now < next_tick:
-                time.sleep(min(next_tick - now, period))
-                continue
-            next_tick += period
-            if now - next_tick > 0.1:  # far behind (machine stalled): drop the lag
-                next_tick = now + period
-            dt = min(now - last, 0.05)
-            last = now
-            self.tick(now, dt if self.started else 0.0)
+            wake = min(next_tick, self.up.next_due(), self.down.next_due())
+            ready, _, _ = select.select([self.sock], [], [], max(0.0, wake - now))
+            now = time.monotonic()
+            if ready:
+                self._read_socket(now)
+            self.deliver(now)
+            if now >= next_tick:
+                next_tick += period
+                if now - next_tick > 0.1:  # far behind (machine stalled): drop the lag
+                    next_tick = now + period
+                self.tick(now)
             if now >= next_stats:
                 next_stats = now + 1.0
                 self.write_stats()

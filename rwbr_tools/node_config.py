@@ -12,8 +12,8 @@ from pathlib import Path
 
 from rwbr_common.ros_params import NodeSchema
 from rwbr_control.controller_params import CONTROLLER_SCHEMA
-from rwbr_learner.learner_params import LEARNER_SCHEMA
 from rwbr_hw.bridge_params import HIL_SCHEMA
+from rwbr_learner.learner_params import LEARNER_SCHEMA
 from rwbr_sim.sim_params import SIM_SCHEMA
 
 SCHEMAS: dict[str, NodeSchema] = {

@@ -37,6 +37,7 @@ MODULES = {
     "tsmc_controller": "rwbr_control.tsmc_node",
     "radp_learner": "rwbr_learner.learner_node",
     "recorder": "rwbr_bag.recorder_node",
+    "hil_bridge": "rwbr_hw.bridge_node",
 }
 
 
@@ -61,8 +62,11 @@ class UpOptions:
     params_files: list[Path] = field(default_factory=list)
     extra: dict[str, dict[str, Any]] = field(default_factory=dict)  # node -> {param: value}
     start_timeout: float = 30.0
+    hw: Any = None  # rwbr_hw.up_hw.HwOptions: --plant hw (None: plant_sim)
 
     def __post_init__(self) -> None:
+        if self.hw is not None and self.on_sim_time:
+            raise ValueError("--plant hw runs in real time: no --speed / --sim-time")
         if self.controller not in MODES:
             raise ValueError(f"controller must be one of {MODES}, got {self.controller!r}")
         if self.case not in (0, 1, 2):
@@ -332,6 +336,12 @@ def run_up(opts: UpOptions, out: TextIO = sys.stderr) -> dict[str, Any]:
     log_dir.mkdir(parents=True, exist_ok=True)
     env = ros_environment(opts.domain_id, log_dir)
     params = node_params(opts)
+    hw = None
+    if opts.hw is not None:  # --plant hw: bridge (+ emulator) instead of plant_sim
+        from rwbr_hw.up_hw import HwPlan
+
+        hw = HwPlan(opts.hw, opts, log_dir)
+        hw.update_params(params)
     procs: list[Proc] = []
     mon = Monitor(
         opts.domain_id
@@ -348,7 +358,7 @@ def run_up(opts: UpOptions, out: TextIO = sys.stderr) -> dict[str, Any]:
     old_term = signal.signal(signal.SIGTERM, on_term)
     interrupted = False
     try:
-        for name in ("tsmc_controller", "radp_learner"):
+        for name in hw.first_nodes if hw else ("tsmc_controller", "radp_learner"):
             procs.append(
                 start_proc(name, node_argv(name, params[name], opts.params_files), env, log_dir)
             )
@@ -367,20 +377,28 @@ def run_up(opts: UpOptions, out: TextIO = sys.stderr) -> dict[str, Any]:
                 if p.popen.poll() is not None:
                     raise RuntimeError(f"{p.name} exited early:\n{p.log.read_text()[-2000:]}")
             return (
-                n.count_publishers(CONTROL_TELEMETRY.name) >= 1
-                and n.count_subscribers(CONTROL_TELEMETRY.name) >= 2
-                and n.count_publishers(GAIN_CORRECTION.name) >= 1
-                and n.count_subscribers(IMU.name) >= 1
+                hw.ready(n)
+                if hw
+                else (
+                    n.count_publishers(CONTROL_TELEMETRY.name) >= 1
+                    and n.count_subscribers(CONTROL_TELEMETRY.name) >= 2
+                    and n.count_publishers(GAIN_CORRECTION.name) >= 1
+                    and n.count_subscribers(IMU.name) >= 1
+                )
             )
 
         mon.wait_for(ready, opts.start_timeout, "the controller and the learner")
-        sim = start_proc(
-            "plant_sim",
-            node_argv("plant_sim", params["plant_sim"], opts.params_files),
-            env,
-            log_dir,
-        )
-        procs.insert(0, sim)
+        if hw:
+            sim = hw.start_plant(lambda name, argv: start_proc(name, argv, env, log_dir))
+        else:
+            sim = start_proc(
+                "plant_sim",
+                node_argv("plant_sim", params["plant_sim"], opts.params_files),
+                env,
+                log_dir,
+            )
+        if sim is not None:
+            procs.insert(0, sim)
         cpu0 = {p.name: (cpu_seconds(p.popen.pid), time.monotonic()) for p in procs}
         speed = opts.speed if opts.on_sim_time else 1.0
         wall_limit = opts.start_timeout + (opts.duration / speed if speed > 0 else 600.0) * 3 + 30
@@ -403,8 +421,8 @@ def run_up(opts: UpOptions, out: TextIO = sys.stderr) -> dict[str, Any]:
             if mon.sim.get("fell", 0.0) > 0.5:
                 print("\nrwbr up: the robot fell", file=out)
                 break
-            if sim.popen.poll() is not None:
-                print(f"\nrwbr up: plant_sim exited ({sim.popen.returncode})", file=out)
+            if sim is not None and sim.popen.poll() is not None:
+                print(f"\nrwbr up: {sim.name} exited ({sim.popen.returncode})", file=out)
                 break
             if now - start > wall_limit:
                 print("\nrwbr up: wall-time limit reached", file=out)
@@ -431,6 +449,8 @@ def run_up(opts: UpOptions, out: TextIO = sys.stderr) -> dict[str, Any]:
         summary["exit_codes"] = codes
         summary["interrupted"] = interrupted
         summary["log_dir"] = str(log_dir)
+        if hw:
+            summary.update(hw.summary())
     if opts.status:
         out.write("\n")
     if opts.json_path is not None:

@@ -55,15 +55,20 @@ def register(subparsers: Any) -> None:
     )
     p.add_argument("--log-dir", type=Path, default=None, help="node logs (default: a tmp dir)")
     p.add_argument("--no-status", action="store_true", help="no live status line")
+    from rwbr_hw.up_hw import add_arguments
+
+    add_arguments(p)  # --plant hw, --split, --robot, --listen, --key-file, --emulate, ...
     p.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
     """Run ``rwbr up``; exit code 0 if the episode completed without a fall."""
+    from rwbr_hw.up_hw import options_from_args
     from rwbr_tools.up import UpOptions, run_up
 
     try:
         opts = UpOptions(
+            hw=options_from_args(args),
             case=args.case,
             controller=args.controller,
             duration=args.duration,

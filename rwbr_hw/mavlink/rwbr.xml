@@ -49,9 +49,9 @@
       <description>Gain correction kappa (PC to board, controller split), applied only while valid: |t - stamp_t_us| within horizon.</description>
       <field type="uint64_t" name="stamp_t_us" units="us">Board time of the telemetry sample it was computed from.</field>
       <field type="uint32_t" name="boot_id">Boot id of that sample.</field>
-      <field type="float" name="d_alpha1">kappa[0].</field>
-      <field type="float" name="d_beta1">kappa[1].</field>
-      <field type="float" name="horizon" units="s">Validity horizon after the stamp.</field>
+      <field type="double" name="d_alpha1">kappa[0] (double: K's bounds are exact).</field>
+      <field type="double" name="d_beta1">kappa[1].</field>
+      <field type="double" name="horizon" units="s">Validity horizon after the stamp.</field>
     </message>
     <message id="51004" name="RWBR_LINK_HEARTBEAT">
       <description>Link heartbeat, both directions: who is talking and since when.</description>

@@ -1015,17 +1015,17 @@ class MAVLink_rwbr_kappa_message(MAVLink_message):
     id = MAVLINK_MSG_ID_RWBR_KAPPA
     msgname = "RWBR_KAPPA"
     fieldnames = ["stamp_t_us", "boot_id", "d_alpha1", "d_beta1", "horizon"]
-    ordered_fieldnames = ["stamp_t_us", "boot_id", "d_alpha1", "d_beta1", "horizon"]
-    fieldtypes = ["uint64_t", "uint32_t", "float", "float", "float"]
+    ordered_fieldnames = ["stamp_t_us", "d_alpha1", "d_beta1", "horizon", "boot_id"]
+    fieldtypes = ["uint64_t", "uint32_t", "double", "double", "double"]
     fielddisplays_by_name: Dict[str, str] = {}
     fieldenums_by_name: Dict[str, str] = {}
     fieldunits_by_name: Dict[str, str] = {"stamp_t_us": "us", "horizon": "s"}
-    native_format = bytearray(b"<QIfff")
-    orders = [0, 1, 2, 3, 4]
+    native_format = bytearray(b"<QdddI")
+    orders = [0, 4, 1, 2, 3]
     lengths = [1, 1, 1, 1, 1]
     array_lengths = [0, 0, 0, 0, 0]
-    crc_extra = 170
-    unpacker = struct.Struct("<QIfff")
+    crc_extra = 63
+    unpacker = struct.Struct("<QdddI")
     instance_field = None
     instance_offset = -1
 
@@ -1041,7 +1041,7 @@ class MAVLink_rwbr_kappa_message(MAVLink_message):
         self.horizon = horizon
 
     def pack(self, mav: "MAVLink", force_mavlink1: bool = False) -> bytes:
-        return self._pack(mav, self.crc_extra, self.unpacker.pack(self.stamp_t_us, self.boot_id, self.d_alpha1, self.d_beta1, self.horizon), force_mavlink1=force_mavlink1)
+        return self._pack(mav, self.crc_extra, self.unpacker.pack(self.stamp_t_us, self.d_alpha1, self.d_beta1, self.horizon, self.boot_id), force_mavlink1=force_mavlink1)
 
 
 # Define name on the class for backwards compatibility (it is now msgname).
@@ -1654,9 +1654,9 @@ class MAVLink(object):
 
         stamp_t_us                : Board time of the telemetry sample it was computed from. [us] (type:uint64_t)
         boot_id                   : Boot id of that sample. (type:uint32_t)
-        d_alpha1                  : kappa[0]. (type:float)
-        d_beta1                   : kappa[1]. (type:float)
-        horizon                   : Validity horizon after the stamp. [s] (type:float)
+        d_alpha1                  : kappa[0] (double: K's bounds are exact). (type:double)
+        d_beta1                   : kappa[1]. (type:double)
+        horizon                   : Validity horizon after the stamp. [s] (type:double)
 
         """
         return MAVLink_rwbr_kappa_message(stamp_t_us, boot_id, d_alpha1, d_beta1, horizon)
@@ -1668,9 +1668,9 @@ class MAVLink(object):
 
         stamp_t_us                : Board time of the telemetry sample it was computed from. [us] (type:uint64_t)
         boot_id                   : Boot id of that sample. (type:uint32_t)
-        d_alpha1                  : kappa[0]. (type:float)
-        d_beta1                   : kappa[1]. (type:float)
-        horizon                   : Validity horizon after the stamp. [s] (type:float)
+        d_alpha1                  : kappa[0] (double: K's bounds are exact). (type:double)
+        d_beta1                   : kappa[1]. (type:double)
+        horizon                   : Validity horizon after the stamp. [s] (type:double)
 
         """
         self.send(self.rwbr_kappa_encode(stamp_t_us, boot_id, d_alpha1, d_beta1, horizon), force_mavlink1=force_mavlink1)

@@ -8,19 +8,19 @@
 
 typedef struct __mavlink_rwbr_kappa_t {
  uint64_t stamp_t_us; /*< [us] Board time of the telemetry sample it was computed from.*/
+ double d_alpha1; /*<  kappa[0] (double: K's bounds are exact).*/
+ double d_beta1; /*<  kappa[1].*/
+ double horizon; /*< [s] Validity horizon after the stamp.*/
  uint32_t boot_id; /*<  Boot id of that sample.*/
- float d_alpha1; /*<  kappa[0].*/
- float d_beta1; /*<  kappa[1].*/
- float horizon; /*< [s] Validity horizon after the stamp.*/
 } mavlink_rwbr_kappa_t;
 
-#define MAVLINK_MSG_ID_RWBR_KAPPA_LEN 24
-#define MAVLINK_MSG_ID_RWBR_KAPPA_MIN_LEN 24
-#define MAVLINK_MSG_ID_51003_LEN 24
-#define MAVLINK_MSG_ID_51003_MIN_LEN 24
+#define MAVLINK_MSG_ID_RWBR_KAPPA_LEN 36
+#define MAVLINK_MSG_ID_RWBR_KAPPA_MIN_LEN 36
+#define MAVLINK_MSG_ID_51003_LEN 36
+#define MAVLINK_MSG_ID_51003_MIN_LEN 36
 
-#define MAVLINK_MSG_ID_RWBR_KAPPA_CRC 170
-#define MAVLINK_MSG_ID_51003_CRC 170
+#define MAVLINK_MSG_ID_RWBR_KAPPA_CRC 63
+#define MAVLINK_MSG_ID_51003_CRC 63
 
 
 
@@ -30,10 +30,10 @@ typedef struct __mavlink_rwbr_kappa_t {
     "RWBR_KAPPA", \
     5, \
     {  { "stamp_t_us", NULL, MAVLINK_TYPE_UINT64_T, 0, 0, offsetof(mavlink_rwbr_kappa_t, stamp_t_us) }, \
-         { "boot_id", NULL, MAVLINK_TYPE_UINT32_T, 0, 8, offsetof(mavlink_rwbr_kappa_t, boot_id) }, \
-         { "d_alpha1", NULL, MAVLINK_TYPE_FLOAT, 0, 12, offsetof(mavlink_rwbr_kappa_t, d_alpha1) }, \
-         { "d_beta1", NULL, MAVLINK_TYPE_FLOAT, 0, 16, offsetof(mavlink_rwbr_kappa_t, d_beta1) }, \
-         { "horizon", NULL, MAVLINK_TYPE_FLOAT, 0, 20, offsetof(mavlink_rwbr_kappa_t, horizon) }, \
+         { "boot_id", NULL, MAVLINK_TYPE_UINT32_T, 0, 32, offsetof(mavlink_rwbr_kappa_t, boot_id) }, \
+         { "d_alpha1", NULL, MAVLINK_TYPE_DOUBLE, 0, 8, offsetof(mavlink_rwbr_kappa_t, d_alpha1) }, \
+         { "d_beta1", NULL, MAVLINK_TYPE_DOUBLE, 0, 16, offsetof(mavlink_rwbr_kappa_t, d_beta1) }, \
+         { "horizon", NULL, MAVLINK_TYPE_DOUBLE, 0, 24, offsetof(mavlink_rwbr_kappa_t, horizon) }, \
          } \
 }
 #else
@@ -41,10 +41,10 @@ typedef struct __mavlink_rwbr_kappa_t {
     "RWBR_KAPPA", \
     5, \
     {  { "stamp_t_us", NULL, MAVLINK_TYPE_UINT64_T, 0, 0, offsetof(mavlink_rwbr_kappa_t, stamp_t_us) }, \
-         { "boot_id", NULL, MAVLINK_TYPE_UINT32_T, 0, 8, offsetof(mavlink_rwbr_kappa_t, boot_id) }, \
-         { "d_alpha1", NULL, MAVLINK_TYPE_FLOAT, 0, 12, offsetof(mavlink_rwbr_kappa_t, d_alpha1) }, \
-         { "d_beta1", NULL, MAVLINK_TYPE_FLOAT, 0, 16, offsetof(mavlink_rwbr_kappa_t, d_beta1) }, \
-         { "horizon", NULL, MAVLINK_TYPE_FLOAT, 0, 20, offsetof(mavlink_rwbr_kappa_t, horizon) }, \
+         { "boot_id", NULL, MAVLINK_TYPE_UINT32_T, 0, 32, offsetof(mavlink_rwbr_kappa_t, boot_id) }, \
+         { "d_alpha1", NULL, MAVLINK_TYPE_DOUBLE, 0, 8, offsetof(mavlink_rwbr_kappa_t, d_alpha1) }, \
+         { "d_beta1", NULL, MAVLINK_TYPE_DOUBLE, 0, 16, offsetof(mavlink_rwbr_kappa_t, d_beta1) }, \
+         { "horizon", NULL, MAVLINK_TYPE_DOUBLE, 0, 24, offsetof(mavlink_rwbr_kappa_t, horizon) }, \
          } \
 }
 #endif
@@ -57,30 +57,30 @@ typedef struct __mavlink_rwbr_kappa_t {
  *
  * @param stamp_t_us [us] Board time of the telemetry sample it was computed from.
  * @param boot_id  Boot id of that sample.
- * @param d_alpha1  kappa[0].
+ * @param d_alpha1  kappa[0] (double: K's bounds are exact).
  * @param d_beta1  kappa[1].
  * @param horizon [s] Validity horizon after the stamp.
  * @return length of the message in bytes (excluding serial stream start sign)
  */
 static inline uint16_t mavlink_msg_rwbr_kappa_pack(uint8_t system_id, uint8_t component_id, mavlink_message_t* msg,
-                               uint64_t stamp_t_us, uint32_t boot_id, float d_alpha1, float d_beta1, float horizon)
+                               uint64_t stamp_t_us, uint32_t boot_id, double d_alpha1, double d_beta1, double horizon)
 {
 #if MAVLINK_NEED_BYTE_SWAP || !MAVLINK_ALIGNED_FIELDS
     char buf[MAVLINK_MSG_ID_RWBR_KAPPA_LEN];
     _mav_put_uint64_t(buf, 0, stamp_t_us);
-    _mav_put_uint32_t(buf, 8, boot_id);
-    _mav_put_float(buf, 12, d_alpha1);
-    _mav_put_float(buf, 16, d_beta1);
-    _mav_put_float(buf, 20, horizon);
+    _mav_put_double(buf, 8, d_alpha1);
+    _mav_put_double(buf, 16, d_beta1);
+    _mav_put_double(buf, 24, horizon);
+    _mav_put_uint32_t(buf, 32, boot_id);
 
         memcpy(_MAV_PAYLOAD_NON_CONST(msg), buf, MAVLINK_MSG_ID_RWBR_KAPPA_LEN);
 #else
     mavlink_rwbr_kappa_t packet;
     packet.stamp_t_us = stamp_t_us;
-    packet.boot_id = boot_id;
     packet.d_alpha1 = d_alpha1;
     packet.d_beta1 = d_beta1;
     packet.horizon = horizon;
+    packet.boot_id = boot_id;
 
         memcpy(_MAV_PAYLOAD_NON_CONST(msg), &packet, MAVLINK_MSG_ID_RWBR_KAPPA_LEN);
 #endif
@@ -98,30 +98,30 @@ static inline uint16_t mavlink_msg_rwbr_kappa_pack(uint8_t system_id, uint8_t co
  *
  * @param stamp_t_us [us] Board time of the telemetry sample it was computed from.
  * @param boot_id  Boot id of that sample.
- * @param d_alpha1  kappa[0].
+ * @param d_alpha1  kappa[0] (double: K's bounds are exact).
  * @param d_beta1  kappa[1].
  * @param horizon [s] Validity horizon after the stamp.
  * @return length of the message in bytes (excluding serial stream start sign)
  */
 static inline uint16_t mavlink_msg_rwbr_kappa_pack_status(uint8_t system_id, uint8_t component_id, mavlink_status_t *_status, mavlink_message_t* msg,
-                               uint64_t stamp_t_us, uint32_t boot_id, float d_alpha1, float d_beta1, float horizon)
+                               uint64_t stamp_t_us, uint32_t boot_id, double d_alpha1, double d_beta1, double horizon)
 {
 #if MAVLINK_NEED_BYTE_SWAP || !MAVLINK_ALIGNED_FIELDS
     char buf[MAVLINK_MSG_ID_RWBR_KAPPA_LEN];
     _mav_put_uint64_t(buf, 0, stamp_t_us);
-    _mav_put_uint32_t(buf, 8, boot_id);
-    _mav_put_float(buf, 12, d_alpha1);
-    _mav_put_float(buf, 16, d_beta1);
-    _mav_put_float(buf, 20, horizon);
+    _mav_put_double(buf, 8, d_alpha1);
+    _mav_put_double(buf, 16, d_beta1);
+    _mav_put_double(buf, 24, horizon);
+    _mav_put_uint32_t(buf, 32, boot_id);
 
         memcpy(_MAV_PAYLOAD_NON_CONST(msg), buf, MAVLINK_MSG_ID_RWBR_KAPPA_LEN);
 #else
     mavlink_rwbr_kappa_t packet;
     packet.stamp_t_us = stamp_t_us;
-    packet.boot_id = boot_id;
     packet.d_alpha1 = d_alpha1;
     packet.d_beta1 = d_beta1;
     packet.horizon = horizon;
+    packet.boot_id = boot_id;
 
         memcpy(_MAV_PAYLOAD_NON_CONST(msg), &packet, MAVLINK_MSG_ID_RWBR_KAPPA_LEN);
 #endif
@@ -142,31 +142,31 @@ static inline uint16_t mavlink_msg_rwbr_kappa_pack_status(uint8_t system_id, uin
  * @param msg The MAVLink message to compress the data into
  * @param stamp_t_us [us] Board time of the telemetry sample it was computed from.
  * @param boot_id  Boot id of that sample.
- * @param d_alpha1  kappa[0].
+ * @param d_alpha1  kappa[0] (double: K's bounds are exact).
  * @param d_beta1  kappa[1].
  * @param horizon [s] Validity horizon after the stamp.
  * @return length of the message in bytes (excluding serial stream start sign)
  */
 static inline uint16_t mavlink_msg_rwbr_kappa_pack_chan(uint8_t system_id, uint8_t component_id, uint8_t chan,
                                mavlink_message_t* msg,
-                                   uint64_t stamp_t_us,uint32_t boot_id,float d_alpha1,float d_beta1,float horizon)
+                                   uint64_t stamp_t_us,uint32_t boot_id,double d_alpha1,double d_beta1,double horizon)
 {
 #if MAVLINK_NEED_BYTE_SWAP || !MAVLINK_ALIGNED_FIELDS
     char buf[MAVLINK_MSG_ID_RWBR_KAPPA_LEN];
     _mav_put_uint64_t(buf, 0, stamp_t_us);
-    _mav_put_uint32_t(buf, 8, boot_id);
-    _mav_put_float(buf, 12, d_alpha1);
-    _mav_put_float(buf, 16, d_beta1);
-    _mav_put_float(buf, 20, horizon);
+    _mav_put_double(buf, 8, d_alpha1);
+    _mav_put_double(buf, 16, d_beta1);
+    _mav_put_double(buf, 24, horizon);
+    _mav_put_uint32_t(buf, 32, boot_id);
 
         memcpy(_MAV_PAYLOAD_NON_CONST(msg), buf, MAVLINK_MSG_ID_RWBR_KAPPA_LEN);
 #else
     mavlink_rwbr_kappa_t packet;
     packet.stamp_t_us = stamp_t_us;
-    packet.boot_id = boot_id;
     packet.d_alpha1 = d_alpha1;
     packet.d_beta1 = d_beta1;
     packet.horizon = horizon;
+    packet.boot_id = boot_id;
 
         memcpy(_MAV_PAYLOAD_NON_CONST(msg), &packet, MAVLINK_MSG_ID_RWBR_KAPPA_LEN);
 #endif
@@ -222,30 +222,30 @@ static inline uint16_t mavlink_msg_rwbr_kappa_encode_status(uint8_t system_id, u
  *
  * @param stamp_t_us [us] Board time of the telemetry sample it was computed from.
  * @param boot_id  Boot id of that sample.
- * @param d_alpha1  kappa[0].
+ * @param d_alpha1  kappa[0] (double: K's bounds are exact).
  * @param d_beta1  kappa[1].
  * @param horizon [s] Validity horizon after the stamp.
  */
 #ifdef MAVLINK_USE_CONVENIENCE_FUNCTIONS
 
-static inline void mavlink_msg_rwbr_kappa_send(mavlink_channel_t chan, uint64_t stamp_t_us, uint32_t boot_id, float d_alpha1, float d_beta1, float horizon)
+static inline void mavlink_msg_rwbr_kappa_send(mavlink_channel_t chan, uint64_t stamp_t_us, uint32_t boot_id, double d_alpha1, double d_beta1, double horizon)
 {
 #if MAVLINK_NEED_BYTE_SWAP || !MAVLINK_ALIGNED_FIELDS
     char buf[MAVLINK_MSG_ID_RWBR_KAPPA_LEN];
     _mav_put_uint64_t(buf, 0, stamp_t_us);
-    _mav_put_uint32_t(buf, 8, boot_id);
-    _mav_put_float(buf, 12, d_alpha1);
-    _mav_put_float(buf, 16, d_beta1);
-    _mav_put_float(buf, 20, horizon);
+    _mav_put_double(buf, 8, d_alpha1);
+    _mav_put_double(buf, 16, d_beta1);
+    _mav_put_double(buf, 24, horizon);
+    _mav_put_uint32_t(buf, 32, boot_id);
 
     _mav_finalize_message_chan_send(chan, MAVLINK_MSG_ID_RWBR_KAPPA, buf, MAVLINK_MSG_ID_RWBR_KAPPA_MIN_LEN, MAVLINK_MSG_ID_RWBR_KAPPA_LEN, MAVLINK_MSG_ID_RWBR_KAPPA_CRC);
 #else
     mavlink_rwbr_kappa_t packet;
     packet.stamp_t_us = stamp_t_us;
-    packet.boot_id = boot_id;
     packet.d_alpha1 = d_alpha1;
     packet.d_beta1 = d_beta1;
     packet.horizon = horizon;
+    packet.boot_id = boot_id;
 
     _mav_finalize_message_chan_send(chan, MAVLINK_MSG_ID_RWBR_KAPPA, (const char *)&packet, MAVLINK_MSG_ID_RWBR_KAPPA_MIN_LEN, MAVLINK_MSG_ID_RWBR_KAPPA_LEN, MAVLINK_MSG_ID_RWBR_KAPPA_CRC);
 #endif
@@ -273,24 +273,24 @@ static inline void mavlink_msg_rwbr_kappa_send_struct(mavlink_channel_t chan, co
   is usually the receive buffer for the channel, and allows a reply to an
   incoming message with minimum stack space usage.
  */
-static inline void mavlink_msg_rwbr_kappa_send_buf(mavlink_message_t *msgbuf, mavlink_channel_t chan,  uint64_t stamp_t_us, uint32_t boot_id, float d_alpha1, float d_beta1, float horizon)
+static inline void mavlink_msg_rwbr_kappa_send_buf(mavlink_message_t *msgbuf, mavlink_channel_t chan,  uint64_t stamp_t_us, uint32_t boot_id, double d_alpha1, double d_beta1, double horizon)
 {
 #if MAVLINK_NEED_BYTE_SWAP || !MAVLINK_ALIGNED_FIELDS
     char *buf = (char *)msgbuf;
     _mav_put_uint64_t(buf, 0, stamp_t_us);
-    _mav_put_uint32_t(buf, 8, boot_id);
-    _mav_put_float(buf, 12, d_alpha1);
-    _mav_put_float(buf, 16, d_beta1);
-    _mav_put_float(buf, 20, horizon);
+    _mav_put_double(buf, 8, d_alpha1);
+    _mav_put_double(buf, 16, d_beta1);
+    _mav_put_double(buf, 24, horizon);
+    _mav_put_uint32_t(buf, 32, boot_id);
 
     _mav_finalize_message_chan_send(chan, MAVLINK_MSG_ID_RWBR_KAPPA, buf, MAVLINK_MSG_ID_RWBR_KAPPA_MIN_LEN, MAVLINK_MSG_ID_RWBR_KAPPA_LEN, MAVLINK_MSG_ID_RWBR_KAPPA_CRC);
 #else
     mavlink_rwbr_kappa_t *packet = (mavlink_rwbr_kappa_t *)msgbuf;
     packet->stamp_t_us = stamp_t_us;
-    packet->boot_id = boot_id;
     packet->d_alpha1 = d_alpha1;
     packet->d_beta1 = d_beta1;
     packet->horizon = horizon;
+    packet->boot_id = boot_id;
 
     _mav_finalize_message_chan_send(chan, MAVLINK_MSG_ID_RWBR_KAPPA, (const char *)packet, MAVLINK_MSG_ID_RWBR_KAPPA_MIN_LEN, MAVLINK_MSG_ID_RWBR_KAPPA_LEN, MAVLINK_MSG_ID_RWBR_KAPPA_CRC);
 #endif
@@ -319,17 +319,17 @@ static inline uint64_t mavlink_msg_rwbr_kappa_get_stamp_t_us(const mavlink_messa
  */
 static inline uint32_t mavlink_msg_rwbr_kappa_get_boot_id(const mavlink_message_t* msg)
 {
-    return _MAV_RETURN_uint32_t(msg,  8);
+    return _MAV_RETURN_uint32_t(msg,  32);
 }
 
 /**
  * @brief Get field d_alpha1 from rwbr_kappa message
  *
- * @return  kappa[0].
+ * @return  kappa[0] (double: K's bounds are exact).
  */
-static inline float mavlink_msg_rwbr_kappa_get_d_alpha1(const mavlink_message_t* msg)
+static inline double mavlink_msg_rwbr_kappa_get_d_alpha1(const mavlink_message_t* msg)
 {
-    return _MAV_RETURN_float(msg,  12);
+    return _MAV_RETURN_double(msg,  8);
 }
 
 /**
@@ -337,9 +337,9 @@ static inline float mavlink_msg_rwbr_kappa_get_d_alpha1(const mavlink_message_t*
  *
  * @return  kappa[1].
  */
-static inline float mavlink_msg_rwbr_kappa_get_d_beta1(const mavlink_message_t* msg)
+static inline double mavlink_msg_rwbr_kappa_get_d_beta1(const mavlink_message_t* msg)
 {
-    return _MAV_RETURN_float(msg,  16);
+    return _MAV_RETURN_double(msg,  16);
 }
 
 /**
@@ -347,9 +347,9 @@ static inline float mavlink_msg_rwbr_kappa_get_d_beta1(const mavlink_message_t* 
  *
  * @return [s] Validity horizon after the stamp.
  */
-static inline float mavlink_msg_rwbr_kappa_get_horizon(const mavlink_message_t* msg)
+static inline double mavlink_msg_rwbr_kappa_get_horizon(const mavlink_message_t* msg)
 {
-    return _MAV_RETURN_float(msg,  20);
+    return _MAV_RETURN_double(msg,  24);
 }
 
 /**
@@ -362,10 +362,10 @@ static inline void mavlink_msg_rwbr_kappa_decode(const mavlink_message_t* msg, m
 {
 #if MAVLINK_NEED_BYTE_SWAP || !MAVLINK_ALIGNED_FIELDS
     rwbr_kappa->stamp_t_us = mavlink_msg_rwbr_kappa_get_stamp_t_us(msg);
-    rwbr_kappa->boot_id = mavlink_msg_rwbr_kappa_get_boot_id(msg);
     rwbr_kappa->d_alpha1 = mavlink_msg_rwbr_kappa_get_d_alpha1(msg);
     rwbr_kappa->d_beta1 = mavlink_msg_rwbr_kappa_get_d_beta1(msg);
     rwbr_kappa->horizon = mavlink_msg_rwbr_kappa_get_horizon(msg);
+    rwbr_kappa->boot_id = mavlink_msg_rwbr_kappa_get_boot_id(msg);
 #else
         uint8_t len = msg->len < MAVLINK_MSG_ID_RWBR_KAPPA_LEN? msg->len : MAVLINK_MSG_ID_RWBR_KAPPA_LEN;
         memset(rwbr_kappa, 0, MAVLINK_MSG_ID_RWBR_KAPPA_LEN);

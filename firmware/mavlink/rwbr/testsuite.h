@@ -238,15 +238,15 @@ static void mavlink_test_rwbr_kappa(uint8_t system_id, uint8_t component_id, mav
         uint8_t buffer[MAVLINK_MAX_PACKET_LEN];
         uint16_t i;
     mavlink_rwbr_kappa_t packet_in = {
-        93372036854775807ULL,963497880,101.0,129.0,157.0
+        93372036854775807ULL,179.0,235.0,291.0,963499128
     };
     mavlink_rwbr_kappa_t packet1, packet2;
         memset(&packet1, 0, sizeof(packet1));
         packet1.stamp_t_us = packet_in.stamp_t_us;
-        packet1.boot_id = packet_in.boot_id;
         packet1.d_alpha1 = packet_in.d_alpha1;
         packet1.d_beta1 = packet_in.d_beta1;
         packet1.horizon = packet_in.horizon;
+        packet1.boot_id = packet_in.boot_id;
         
         
 #ifdef MAVLINK_STATUS_FLAG_OUT_MAVLINK1
