@@ -74,14 +74,12 @@ from rwbr_hw.link import (
     BRIDGE_COMPONENT,
     BRIDGE_SYSTEM,
     FLAG_RUNNING,
-    ROLE_BOARD,
     ROLE_BRIDGE,
     SPLITS,
-    LinkError,
     LinkRx,
     LinkTx,
 )
-from rwbr_hw.mavlink import rwbr_dialect as dialect
+from rwbr_hw.receiver import STATE, TELEMETRY, BoardReceiver
 from rwbr_hw.session import SessionTracker
 
 KEEP_STAMPS = 64
@@ -128,9 +126,18 @@ class HilBridge(Node):
             confirm=cfg["confirm"],
         )
         self.limits = cfg["limits"]
+        self.receiver = BoardReceiver(
+            self.rx,
+            self.tracker,
+            self.limits,
+            self.robot,
+            cfg["check_source_port"],
+            telemetry=self.split == "controller",
+        )
         self.counts: Counter[str] = Counter()
         self.stats = LoopStats(0.005)
         self.lock = threading.Lock()
+        self.tx_lock = threading.Lock()
         self.samples: OrderedDict[int, _Sample] = OrderedDict()  # published stamp -> sample
         self.t0_mono = monotonic()
         # link health (reader thread writes, timers read; under lock)
@@ -222,46 +229,30 @@ class HilBridge(Node):
             self.get_logger().error(f"datagram handling failed: {detail}")
         return False
 
-    def _source_ok(self, addr: tuple[str, int]) -> bool:
-        if addr[0] != self.robot[0]:
-            return False
-        return not self.params.config["check_source_port"] or addr[1] == self.robot[1]
-
     def handle_datagram(self, data: bytes, addr: tuple[str, int], rx_ns: int) -> bool:
-        """Check one datagram and publish what it carries; False (counted) if refused."""
+        """Check one datagram (rwbr_hw.receiver) and publish what it carries; False (counted)
+        if refused."""
         self.counts["rx_datagrams"] += 1
-        if not self._source_ok(addr):
-            return self._reject("source")
-        try:
-            frame = self.rx.decode(data)
-        except LinkError as exc:
-            return self._reject(exc.reason)
-        self.tx.observe_timestamp(frame.sign_ts)
-        m = frame.msg
-        mid = m.get_msgId()
-        if mid == dialect.MAVLINK_MSG_ID_RWBR_STATE:
-            return self._on_state(m, frame.seq, rx_ns)
-        if mid == dialect.MAVLINK_MSG_ID_RWBR_CONTROL_TELEMETRY and self.split == "controller":
-            return self._on_board_telemetry(m, frame.seq, rx_ns)
-        if mid == dialect.MAVLINK_MSG_ID_RWBR_LINK_HEARTBEAT and m.role == ROLE_BOARD:
-            return self._on_board_heartbeat(m, frame.seq)
-        return self._reject("unexpected_message")
-
-    def _on_state(self, m: Any, seq: int, rx_ns: int) -> bool:
-        bad = self.limits.violation(m.phi, m.phi_dot, m.theta, m.theta_dot, m.tau_applied)
-        if bad:
-            return self._reject("absurd", bad)
         old_boot = self.tracker.boot_id
-        v = self.tracker.state(m.boot_id, m.t_us, rx_ns, seq)
-        if not v.accepted:
-            if (
-                v.reason in ("other_boot", "clock_step", "syncing")
-                and self.first_refused_ns is None
-            ):
+        r = self.receiver.accept(data, addr, rx_ns)
+        if not r.accepted:
+            coming = r.kind == STATE and r.reason in ("other_boot", "clock_step", "syncing")
+            if coming and self.first_refused_ns is None:
                 self.first_refused_ns = rx_ns
-            return self._reject(v.reason)
-        if v.resynced or old_boot is None:
-            self._on_resync(old_boot, m.boot_id, rx_ns)
+            return self._reject(r.reason)
+        with self.tx_lock:
+            self.tx.observe_timestamp(r.sign_ts)
+        if r.kind == STATE:
+            if r.first_of_session:
+                self._on_resync(old_boot, r.msg.boot_id, rx_ns)
+            self._on_state(r.msg, rx_ns, old_boot)
+        elif r.kind == TELEMETRY:
+            self._on_board_telemetry(r.msg, rx_ns)
+        else:
+            self._on_board_heartbeat(r.msg)
+        return True
+
+    def _on_state(self, m: Any, rx_ns: int, old_boot: int | None) -> None:
         self.first_refused_ns = None
         self.counts["state_received"] += 1
         mono = monotonic()
@@ -278,7 +269,6 @@ class HilBridge(Node):
         self.pub_imu.publish(imu_msg(rx_ns, m.phi, m.phi_dot))
         self.pub_wheel.publish(wheel_state_msg(rx_ns, m.theta, m.theta_dot, m.tau_applied))
         self._robot_telemetry(m, rx_ns)
-        return True
 
     def _on_resync(self, old_boot: int | None, boot: int, rx_ns: int) -> None:
         gap = (rx_ns - self.last_state_ns) * 1e-9 if self.last_state_ns else 0.0
@@ -294,6 +284,7 @@ class HilBridge(Node):
         self.v_eff_base += self.last_board_v[1]
         self.last_board_v = (0.0, 0.0)
         self._event("resync", rx_ns, delay)
+        self._heartbeat()  # the rebooted board learns at once that the PC is there
         self.get_logger().warn(
             f"board session {old_boot:#010x} -> {boot:#010x} (reboot or clock step): re-synced "
             f"{delay * 1e3:.1f} ms after its first sample, {gap * 1e3:.1f} ms without state"
@@ -330,13 +321,7 @@ class HilBridge(Node):
         }
         self.pub_robot.publish(named_vector_msg(rx_ns, SIM_FIELDS, values))
 
-    def _on_board_telemetry(self, m: Any, seq: int, rx_ns: int) -> bool:
-        fields = (m.x1, m.x2, m.s, m.zeta2, m.u_tsmc, m.u_adp, m.u, m.tau, m.V_c, m.V_c_effort)
-        if not all(math.isfinite(x) for x in fields) or abs(m.tau) > self.limits.max_abs_tau:
-            return self._reject("absurd", "control telemetry")
-        v = self.tracker.other("telemetry", m.boot_id, m.t_us, seq)
-        if not v.accepted:
-            return self._reject(v.reason)
+    def _on_board_telemetry(self, m: Any, rx_ns: int) -> None:
         self.counts["telemetry_received"] += 1
         with self.lock:
             self.samples[rx_ns] = _Sample(m.boot_id, m.t_us, monotonic())
@@ -366,25 +351,22 @@ class HilBridge(Node):
             "V_c_effort": self.v_eff_base + m.V_c_effort,
         }
         self.pub_ctrl.publish(named_vector_msg(rx_ns, CONTROL_FIELDS, values))
-        return True
 
-    def _on_board_heartbeat(self, m: Any, seq: int) -> bool:
+    def _on_board_heartbeat(self, m: Any) -> None:
         if m.boot_id != self.tracker.boot_id:
-            self.counts["board_boot_announced"] += 1  # a new session: states confirm it
-            return True
-        self.tracker.other("heartbeat", m.boot_id, m.t_us, seq)
+            self.counts["board_boot_announced"] += 1  # a new session: its states confirm it
+            return
         self.counts["board_heartbeats"] += 1
         self.counts["board_rx_rejected"] = m.rx_rejected
-        if SPLITS[m.split] != self.split:
+        if m.split >= len(SPLITS) or SPLITS[m.split] != self.split:
             self.counts["board_split_mismatch"] += 1
-        return True
 
     # --- sending ------------------------------------------------------------------------------
 
     def _send(self, msg: Any) -> bool:
-        data = self.tx.pack(msg)
         try:
-            self.sock.sendto(data, self.robot)
+            with self.tx_lock:  # the reader thread sends too (a heartbeat on re-sync)
+                self.sock.sendto(self.tx.pack(msg), self.robot)
         except OSError as exc:
             self.counts["send_errors"] += 1
             text = exc.strerror or str(exc)

@@ -9,8 +9,10 @@ frame or raises :class:`LinkError` with a counter key:
 - ``bad_crc``: checksum (with the dialect's CRC_EXTRA) wrong (checked first: a corrupted frame);
 - ``unsigned``: a frame without signature on a signed link;
 - ``bad_signature``: SHA-256 signature wrong (another key, altered bytes);
-- ``replay``: signing timestamp not newer than the last one of its stream (link id, system,
-  component): a re-sent frame;
+- ``replay``: a signing timestamp already accepted on its stream (link id, system, component),
+  or older than the newest by more than ``reorder_window_s``: a re-sent frame. A frame with a new
+  timestamp a little older than the newest is let through (a datagram the network reordered);
+  the session tracker then judges its order, so reordering and replay are counted apart;
 - ``old_stream`` / ``future_timestamp``: a new stream whose timestamp is more than a minute behind
   our clock (MAVLink's rule), or any timestamp more than ``max_ahead_s`` ahead of it;
 - ``wrong_system``: a source system / component other than the peer's.
@@ -28,8 +30,9 @@ import hashlib
 import hmac
 import struct
 import time
+from collections import deque
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 from rwbr_hw.mavlink import rwbr_dialect as dialect
@@ -109,6 +112,22 @@ class LinkTx:
         sg.timestamp = max(sg.timestamp, ts)
 
 
+@dataclass
+class _Stream:
+    """Accepted signing timestamps of one stream: the newest and those within the window."""
+
+    newest: int = 0
+    seen: set[int] = field(default_factory=set)
+    order: deque[int] = field(default_factory=deque)
+
+    def add(self, ts: int, window: int) -> None:
+        self.newest = max(self.newest, ts)
+        self.seen.add(ts)
+        self.order.append(ts)
+        while self.order and (self.order[0] < self.newest - window or len(self.order) > 4096):
+            self.seen.discard(self.order.popleft())
+
+
 @dataclass(frozen=True)
 class Frame:
     """One accepted frame."""
@@ -133,6 +152,7 @@ class LinkRx:
         allow_unsigned: bool = False,
         clock: Callable[[], int] = signing_timestamp,
         max_ahead_s: float = 10.0,
+        reorder_window_s: float = 0.5,
     ) -> None:
         if key is None and not allow_unsigned:
             raise ValueError("an unsigned link needs allow_unsigned (explicitly)")
@@ -141,7 +161,8 @@ class LinkRx:
         self.allow_unsigned = allow_unsigned
         self.clock = clock
         self.max_ahead = round(max_ahead_s * 100_000)
-        self.streams: dict[tuple[int, int, int], int] = {}
+        self.window = round(reorder_window_s * 100_000)
+        self.streams: dict[tuple[int, int, int], _Stream] = {}
         self.mav = new_mavlink(0, 0)  # no key: the signature is checked here, before decoding
 
     def decode(self, data: bytes) -> Frame:
@@ -173,10 +194,10 @@ class LinkRx:
                 raise LinkError("bad_signature")
             stream = (link_id, system, component)
             now = self.clock()
-            last = self.streams.get(stream)
-            if last is not None and ts <= last:
-                raise LinkError("replay", f"timestamp {ts} <= {last}")
-            if last is None and ts + NEW_STREAM_LIMIT < now:
+            st = self.streams.get(stream)
+            if st is not None and (ts in st.seen or ts < st.newest - self.window):
+                raise LinkError("replay", f"timestamp {ts} seen or too old ({st.newest})")
+            if st is None and ts + NEW_STREAM_LIMIT < now:
                 raise LinkError("old_stream", f"timestamp {(now - ts) / 1e5:.1f} s behind")
             if ts > now + self.max_ahead:
                 raise LinkError("future_timestamp", f"{(ts - now) / 1e5:.1f} s ahead")
@@ -185,7 +206,7 @@ class LinkRx:
         if (system, component) != self.peer:
             raise LinkError("wrong_system", f"system {system}/{component}")
         if stream is not None:
-            self.streams[stream] = ts
+            self.streams.setdefault(stream, _Stream()).add(ts, self.window)
         return Frame(msg, data[4], system, component, stream is not None, link_id, ts)
 
 
