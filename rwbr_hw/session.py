@@ -12,9 +12,9 @@ each boot. The tracker follows one *session* (a boot id and its clock):
   the session) exceeds ``state_timeout_s``;
 - samples of another boot id, or of the same one but stepped back by more than ``max_step_back_s``
   or ahead by more than ``max_lead_s``, are refused (``other_boot`` / ``clock_step``) and feed a
-  *candidate* session; ``confirm`` mutually consistent samples of a candidate (same boot id, board
-  time advancing like the receiver's clock) make it the session (a re-sync: board rebooted, clock
-  stepped). A single datagram can therefore never take the session over or lock it out.
+  *candidate* session (up to 8 are followed at once); ``confirm`` mutually consistent samples of
+  a candidate (same boot id, board time advancing like the receiver's clock) make it the session
+  (a re-sync: board rebooted, clock stepped). A single datagram can therefore never take the session over or lock it out.
 
 Values beyond the physical limits (:class:`StateLimits`, parameters of the bridge) are refused
 (``absurd``) before any of this. Lost frames are counted from the gaps in MAVLink's 8-bit
@@ -25,6 +25,8 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+
+MAX_CANDIDATES = 8  # chains followed at once: hostile datagrams cannot starve the real one
 
 
 @dataclass(frozen=True)
@@ -92,7 +94,7 @@ class SessionTracker:
     frames_missing: int = 0
     frames_late: int = 0
     resyncs: int = 0
-    candidate: _Chain | None = None
+    candidates: list[_Chain] = field(default_factory=list)
     kinds_last_t: dict[str, int] = field(default_factory=dict)
 
     def _consistent(self, t_us: int, rx_ns: int, last_t: int, last_rx: int) -> bool:
@@ -100,16 +102,17 @@ class SessionTracker:
         return dt_board > 0 and dt_board <= (rx_ns - last_rx) + self.max_lead_s * 1e9
 
     def _feed_candidate(self, boot_id: int, t_us: int, rx_ns: int) -> bool:
-        c = self.candidate
-        if (
-            c is not None
-            and c.boot_id == boot_id
-            and self._consistent(t_us, rx_ns, c.t_us, c.rx_ns)
-        ):
-            c.n += 1
-            c.t_us, c.rx_ns = t_us, rx_ns
+        """Extend the candidate chain this sample fits (or start one); True on a re-sync."""
+        for c in self.candidates:
+            if c.boot_id == boot_id and self._consistent(t_us, rx_ns, c.t_us, c.rx_ns):
+                c.n += 1
+                c.t_us, c.rx_ns = t_us, rx_ns
+                break
         else:
-            c = self.candidate = _Chain(boot_id, t_us, rx_ns)
+            if len(self.candidates) >= MAX_CANDIDATES:  # drop the stalest chain
+                self.candidates.remove(min(self.candidates, key=lambda x: x.rx_ns))
+            c = _Chain(boot_id, t_us, rx_ns)
+            self.candidates.append(c)
         if c.n < self.confirm:
             return False
         self.resyncs += self.boot_id is not None
@@ -118,7 +121,7 @@ class SessionTracker:
         self.min_offset_ns = None
         self.last_seq = None
         self.kinds_last_t = {}
-        self.candidate = None
+        self.candidates = []
         return True
 
     def state(self, boot_id: int, t_us: int, rx_ns: int, seq: int) -> Verdict:
@@ -148,7 +151,7 @@ class SessionTracker:
         if age > self.state_timeout_s:
             return Verdict(False, "stale", age_s=age)
         self.last_t_us, self.last_rx_ns = t_us, rx_ns
-        self.candidate = None
+        self.candidates = []
         return Verdict(True, resynced=resynced, age_s=age)
 
     def other(self, kind: str, boot_id: int, t_us: int, seq: int) -> Verdict:
