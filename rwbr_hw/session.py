@@ -14,7 +14,8 @@ each boot. The tracker follows one *session* (a boot id and its clock):
   or ahead by more than ``max_lead_s``, are refused (``other_boot`` / ``clock_step``) and feed a
   *candidate* session (up to 8 are followed at once); ``confirm`` mutually consistent samples of
   a candidate (same boot id, board time advancing like the receiver's clock) make it the session
-  (a re-sync: board rebooted, clock stepped). A single datagram can therefore never take the session over or lock it out.
+  (a re-sync: board rebooted, clock stepped). A single datagram can therefore never take the
+  session over or lock it out.
 
 Values beyond the physical limits (:class:`StateLimits`, parameters of the bridge) are refused
 (``absurd``) before any of this. Lost frames are counted from the gaps in MAVLink's 8-bit

@@ -97,7 +97,7 @@ def test_key_file_round_trip_mode_and_refusals(tmp_path):
     with pytest.raises(KeyFileError, match="cannot read key file"):
         load_key(tmp_path / "missing.key")
     os.chmod(p, 0o644)
-    with pytest.raises(KeyFileError, match="accessible by group/others .*chmod 600"):
+    with pytest.raises(KeyFileError, match=r"accessible by group/others .*chmod 600"):
         load_key(p)
     bad = tmp_path / "bad.key"
     bad.write_text("abc\n")
