@@ -164,25 +164,24 @@ static int dispatch(rwbr_board_t *b, const mavlink_message_t *m)
 int rwbr_board_receive(rwbr_board_t *b, const uint8_t *buf, size_t len)
 {
     size_t i;
-    int accepted = 0, framed = 0;
+    int accepted = 0, ok = 0, bad_crc = 0, bad_sig = 0;
     b->now_us = b->port.clock_us(b->port.ctx);
     b->rx_status.parse_state = MAVLINK_PARSE_STATE_IDLE; /* one datagram is one frame */
     for (i = 0; i < len; i++) {
         uint8_t r = mavlink_frame_char_buffer(&b->rx_msg, &b->rx_status, buf[i], &b->rx_out,
                                               &b->rx_status);
         if (r == MAVLINK_FRAMING_OK) {
-            framed = 1;
+            ok = 1;
             accepted += dispatch(b, &b->rx_out);
         } else if (r == MAVLINK_FRAMING_BAD_CRC) {
-            framed = 1;
-            b->counters[RWBR_C_RX_BAD_CRC]++;
+            bad_crc = 1;
         } else if (r == MAVLINK_FRAMING_BAD_SIGNATURE) {
-            framed = 1;
-            b->counters[RWBR_C_RX_BAD_SIGNATURE]++;
+            bad_sig = 1;
         }
     }
-    if (!framed) {
-        b->counters[RWBR_C_RX_MALFORMED]++;
+    if (!ok) { /* one count per refused datagram */
+        b->counters[bad_sig ? RWBR_C_RX_BAD_SIGNATURE
+                    : bad_crc ? RWBR_C_RX_BAD_CRC : RWBR_C_RX_MALFORMED]++;
     }
     b->rx_status.parse_state = MAVLINK_PARSE_STATE_IDLE;
     return accepted;

@@ -73,7 +73,8 @@ int rwbr_kappa_at(const rwbr_kappa_t *k, const rwbr_tsmc_config_t *c, int use_le
     if (!use_learner || !k->have) {
         return 0;
     }
-    age = ((double)now_us - (double)k->stamp_us) * 1e-6;
+    /* the same arithmetic as GainCorrection.expired: integer nanoseconds times 1e-9 */
+    age = (double)(((int64_t)now_us - (int64_t)k->stamp_us) * 1000) * 1e-9;
     if (age > k->horizon_s || age < -k->horizon_s) {
         return 0; /* expired: plain TSMC */
     }
