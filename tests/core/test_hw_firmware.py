@@ -234,8 +234,8 @@ def test_controller_split_applies_kappa_only_while_valid(lib):
             m = rx.decode(f).msg
             if m.get_type() == "RWBR_CONTROL_TELEMETRY":
                 seen.append((port.now_us, m.kappa_valid, m.tau))
-    valid = [v for t, v, _ in seen]
+    valid = [v for _, v, _ in seen]
     assert valid[:6] == [1] * 6 and valid[6:] == [0] * 6  # |t - stamp| <= 0.1 s, then plain
-    t, _, tau = seen[0]
+    _, _, tau = seen[0]
     assert tau == pytest.approx(py.compute(*port.imu, (0.8, -0.8)).tau, rel=1e-6)
     assert seen[-1][2] == pytest.approx(py.compute(*port.imu).tau, rel=1e-6)
