@@ -1,0 +1,216 @@
+"""hil_bridge in-process and as a process: every parameter is checked at start (bad ports,
+hosts, key files, a busy port, no key without allow_unsigned) with a one-line reason and exit
+code 2; failing sends are counted and reported, never fatal; a real UDP datagram exchange with
+the bridge (states published, a forged one not). Also ``rwbr hw keygen`` and ``rwbr board``'s
+own option checks."""
+
+from __future__ import annotations
+
+import os
+import socket
+import subprocess
+import sys
+import time
+
+import pytest
+from ros_helpers import REPO_ROOT, ros_env
+
+from rwbr_hw.keyfile import write_key
+from rwbr_hw.link import BOARD_COMPONENT, BOARD_SYSTEM, LinkTx
+
+pytestmark = pytest.mark.ros
+
+
+def _free_port() -> int:
+    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+@pytest.fixture
+def context(tmp_path, monkeypatch):
+    import rclpy
+    from rclpy.context import Context
+    from rclpy.signals import SignalHandlerOptions
+
+    env = ros_env(tmp_path)
+    for k in ("ROS_DOMAIN_ID", "ROS_LOG_DIR", "ROS_AUTOMATIC_DISCOVERY_RANGE"):
+        monkeypatch.setenv(k, env[k])
+    made = []
+
+    def make(*params: str):
+        ctx = Context()
+        args = ["prog", "--ros-args"]
+        for p in params:
+            args += ["-p", p]
+        rclpy.init(args=args, context=ctx, signal_handler_options=SignalHandlerOptions.NO)
+        made.append(ctx)
+        return ctx
+
+    yield make
+    for ctx in made:
+        rclpy.try_shutdown(context=ctx)
+
+
+def _bridge(ctx):
+    from rwbr_hw.bridge_node import HilBridge
+
+    return HilBridge(context=ctx)
+
+
+def test_bad_parameters_refuse_to_start(context, tmp_path):
+    key = tmp_path / "k.key"
+    write_key(key)
+    loose = tmp_path / "loose.key"
+    write_key(loose)
+    os.chmod(loose, 0o644)
+    port = f"listen_port:={_free_port()}"
+    cases = [
+        (("robot_port:=0", "allow_unsigned:=true", port), "robot_port must be a UDP port"),
+        (("listen_port:=70000", "allow_unsigned:=true"), "listen_port must be a UDP port"),
+        (("robot_host:=no-such-host.invalid", "allow_unsigned:=true", port), "does not resolve"),
+        ((port,), "no key_file: give key_file:=PATH"),
+        ((f"key_file:={tmp_path / 'none.key'}", port), "cannot read key file"),
+        ((f"key_file:={loose}", port), "accessible by group/others"),
+        (("split:=both", f"key_file:={key}", port), "split must be one of"),
+        (("limits.max_abs_phi:=-1.0", f"key_file:={key}", port), "max_abs_phi must be finite"),
+    ]
+    for params, reason in cases:
+        with pytest.raises(ValueError, match=reason):
+            _bridge(context(*params))
+    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as busy:
+        busy.bind(("127.0.0.1", 0))
+        taken = busy.getsockname()[1]
+        with pytest.raises(ValueError, match=f"cannot listen on 127.0.0.1:{taken}"):
+            _bridge(context(f"listen_port:={taken}", f"key_file:={key}"))
+
+
+def test_process_exit_code_2_with_one_line(tmp_path):
+    env = ros_env(tmp_path)
+    proc = subprocess.run(
+        [sys.executable, "-m", "rwbr_hw.bridge_node", "--ros-args", "-p", "robot_port:=0"],
+        env=env,
+        cwd=REPO_ROOT,
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
+    assert proc.returncode == 2, proc.stderr
+    lines = [x for x in proc.stderr.splitlines() if x.strip()]
+    assert lines[-1].startswith("hil_bridge: cannot start:") and "robot_port" in lines[-1]
+    assert "Traceback" not in proc.stderr
+
+
+def test_send_errors_are_counted_and_reported_not_fatal(context):
+    from rclpy.executors import SingleThreadedExecutor
+
+    from msg_defs.diagnostics import WARN, level_of, status_values
+
+    # sending to the broadcast address without SO_BROADCAST fails (EACCES) on every heartbeat
+    ctx = context(
+        "robot_host:=255.255.255.255", "allow_unsigned:=true", f"listen_port:={_free_port()}"
+    )
+    node = _bridge(ctx)
+    ex = SingleThreadedExecutor(context=ctx)
+    ex.add_node(node)
+    try:
+        end = time.monotonic() + 5.0
+        while node.counts["send_errors"] < 3 and time.monotonic() < end:
+            ex.spin_once(timeout_sec=0.05)
+        assert node.counts["send_errors"] >= 3
+        assert node.thread.is_alive()
+        (st,) = node._diagnostics()
+        assert status_values(st)["send_errors"] == str(node.counts["send_errors"])
+        # no board yet: ERROR "waiting for the board" outranks the send errors
+        assert level_of(st) >= WARN[0]
+    finally:
+        ex.shutdown()
+        node.shutdown()
+        node.destroy_node()
+
+
+def test_datagrams_over_udp_published_or_refused(context, tmp_path):
+    from rclpy.executors import SingleThreadedExecutor
+    from sensor_msgs.msg import Imu
+
+    from msg_defs import IMU
+    from msg_defs.qos import to_rclpy
+
+    key = tmp_path / "k.key"
+    secret = write_key(key)
+    board = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+    board.bind(("127.0.0.1", 0))
+    listen = _free_port()
+    ctx = context(
+        f"key_file:={key}",
+        f"listen_port:={listen}",
+        f"robot_port:={board.getsockname()[1]}",
+    )
+    node = _bridge(ctx)
+    got: list[float] = []
+    node.create_subscription(
+        Imu, IMU.name, lambda m: got.append(m.angular_velocity.x), to_rclpy(IMU.qos)
+    )
+    ex = SingleThreadedExecutor(context=ctx)
+    ex.add_node(node)
+    tx = LinkTx(BOARD_SYSTEM, BOARD_COMPONENT, secret, link_id=1)
+    stranger = LinkTx(BOARD_SYSTEM, BOARD_COMPONENT, bytes(32), link_id=1)
+    other = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+    try:
+        t0 = time.monotonic()
+        for i in range(40):
+            t_us = round((time.monotonic() - t0) * 1e6)
+            e = tx.encoder
+            board.sendto(
+                tx.pack(e.rwbr_state_encode(t_us, 5, 0.01, 0.5, 0, 0, 0, 1)), ("127.0.0.1", listen)
+            )
+            s = stranger.encoder.rwbr_state_encode(t_us + 1, 5, 0.01, 9.0, 0, 0, 0, 1)
+            board.sendto(stranger.pack(s), ("127.0.0.1", listen))  # another key
+            other.sendto(
+                tx.pack(e.rwbr_state_encode(t_us + 2, 5, 0.01, 8.0, 0, 0, 0, 1)),
+                ("127.0.0.1", listen),
+            )
+            ex.spin_once(timeout_sec=0.005)
+        end = time.monotonic() + 5
+        while len(got) < 37 and time.monotonic() < end:
+            ex.spin_once(timeout_sec=0.05)
+        assert 37 <= len(got) <= 38 and set(got) == {0.5}  # 3 (or 2) confirm the session
+        assert node.counts["rx_rejected_bad_signature"] == 40
+        assert node.counts["rx_rejected_source"] == 40
+        assert node.link_up
+    finally:
+        ex.shutdown()
+        node.shutdown()
+        node.destroy_node()
+        board.close()
+        other.close()
+
+
+def test_keygen_and_board_options(tmp_path):
+    env = dict(os.environ, PYTHONPATH=str(REPO_ROOT))
+    path = tmp_path / "new.key"
+
+    def rwbr(*args):
+        return subprocess.run(
+            [sys.executable, "-m", "rwbr_tools.cli", *args],
+            env=env,
+            cwd=REPO_ROOT,
+            capture_output=True,
+            text=True,
+            timeout=60,
+        )
+
+    r = rwbr("hw", "keygen", str(path))
+    assert r.returncode == 0 and (path.stat().st_mode & 0o777) == 0o600
+    r = rwbr("hw", "keygen", str(path))
+    assert r.returncode == 2 and "not overwriting" in r.stderr
+    r = rwbr("board", "--listen", "127.0.0.1:99999", "--unsigned")
+    assert r.returncode == 2 and "port in 1..65535" in r.stderr
+    r = rwbr("board")
+    assert r.returncode == 2 and "--key-file PATH" in r.stderr
+    r = rwbr("board", "--unsigned", "--loss", "1.5")
+    assert r.returncode == 2 and "loss must be in [0, 1)" in r.stderr
+    r = rwbr("up", "--plant", "hw")
+    assert r.returncode == 2 and "--key-file" in r.stderr
+    r = rwbr("up", "--emulate")
+    assert r.returncode == 2 and "need --plant hw" in r.stderr
