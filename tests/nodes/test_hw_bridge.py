@@ -158,7 +158,7 @@ def test_datagrams_over_udp_published_or_refused(context, tmp_path):
     other = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
     try:
         t0 = time.monotonic()
-        for i in range(40):
+        for _ in range(40):
             t_us = round((time.monotonic() - t0) * 1e6)
             e = tx.encoder
             board.sendto(
