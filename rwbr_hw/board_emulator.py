@@ -144,6 +144,7 @@ class Fuzzer:
         "unsigned",
         "truncated",
         "jumped_seq",
+        "future_signing",
     )
 
     def __init__(self, key: bytes | None, rng: random.Random) -> None:
@@ -156,6 +157,14 @@ class Fuzzer:
         self.stranger = LinkTx(BOARD_SYSTEM, BOARD_COMPONENT, other, link_id=1)
         self.wrong = LinkTx(42, BOARD_COMPONENT, key, link_id=253)
         self.plain = LinkTx(BOARD_SYSTEM, BOARD_COMPONENT, None)
+        # a signing timestamp an hour ahead (pymavlink itself would accept it and lock)
+        self.ahead = LinkTx(
+            BOARD_SYSTEM,
+            BOARD_COMPONENT,
+            key,
+            252,
+            clock=lambda: signing_timestamp() + 3600 * 10**5,
+        )
         self.sent: dict[str, int] = dict.fromkeys(self.KINDS, 0)
         self.recent: list[bytes] = []
 
@@ -195,6 +204,8 @@ class Fuzzer:
         elif kind == "truncated":
             f = self._state(self.insider, boot, t_us + 1)
             data = f[: r.randint(0, len(f) - 1)]
+        elif kind == "future_signing":
+            data = self._state(self.ahead, boot, t_us + 1)
         else:  # jumped_seq: the insider's sequence far ahead, time in the past
             self.insider.mav.seq = (self.insider.mav.seq + r.randint(50, 200)) % 256
             data = self._state(self.insider, boot, max(0, t_us - r.randint(300_000, 10**7)))

@@ -36,6 +36,7 @@ def register(subparsers: Any) -> None:
     b.add_argument("--duration", type=float, default=math.inf, help="stop at this robot time")
     b.add_argument("--phi0", type=float, default=0.1, help="initial roll, rad")
     b.add_argument("--fuzz", type=int, default=0, help="hostile datagrams to interleave")
+    b.add_argument("--fuzz-per-tick", type=int, default=6, help="hostile datagrams per period")
     b.add_argument("--seed", type=int, default=0)
     b.add_argument("--stats", type=Path, default=None, help="JSON summary (every 1 s, at exit)")
     b.add_argument("--lib", type=Path, default=None, help="prebuilt librwbr_board.so")
@@ -69,6 +70,7 @@ def run_board(args: argparse.Namespace) -> int:
             duration=args.duration,
             phi0=args.phi0,
             fuzz=args.fuzz,
+            fuzz_per_tick=args.fuzz_per_tick,
             seed=args.seed,
             stats=args.stats,
             lib=args.lib,

@@ -162,9 +162,11 @@ class HwPlan:
         """Start the emulator (``start(name, argv)``), or nothing for a real robot."""
         return start("rwbr_board", self.board_argv()) if self.hw.emulate else None
 
-    def summary(self) -> dict[str, Any]:
-        """Extra summary entries: the emulator's own account (``board``)."""
+    def summary(self, mon: Any) -> dict[str, Any]:
+        """Extra summary entries: the bridge's last link report (``link``) and the emulator's
+        own account (``board``)."""
         out: dict[str, Any] = {"plant": "hw", "split": self.hw.split}
+        out["link"] = dict(mon.diag.get("hil_bridge: link", {}))
         if self.hw.emulate and self.stats.exists():
             out["board"] = json.loads(self.stats.read_text())
         return out

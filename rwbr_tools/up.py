@@ -450,7 +450,7 @@ def run_up(opts: UpOptions, out: TextIO = sys.stderr) -> dict[str, Any]:
         summary["interrupted"] = interrupted
         summary["log_dir"] = str(log_dir)
         if hw:
-            summary.update(hw.summary())
+            summary.update(hw.summary(mon))
     if opts.status:
         out.write("\n")
     if opts.json_path is not None:

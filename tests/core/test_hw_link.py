@@ -264,6 +264,7 @@ def test_fuzz_receiver_refuses_every_hostile_datagram():
     recv = BoardReceiver(rx, SessionTracker(), StateLimits(), BOARD)
     fuzz = Fuzzer(KEY, random.Random(3))
     fuzz.insider.clock = fuzz.stranger.clock = fuzz.wrong.clock = lambda: clock[0]
+    fuzz.ahead.clock = lambda: clock[0] + 3600 * 10**5
     real_ok = real_n = hostile = 0
     rx_ns = 0
     t_us = 0
