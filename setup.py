@@ -15,6 +15,11 @@ setup(
         (f"share/{PACKAGE}", ["package.xml"]),
         (f"share/{PACKAGE}/config", glob("config/*.yaml")),
         (f"share/{PACKAGE}/launch", glob("launch/*.yaml")),
+        # the board's C library, built by `rwbr board` (rwbr_hw.firmware) from the share folder
+        (f"share/{PACKAGE}/firmware", glob("firmware/*.[ch]")),
+        (f"share/{PACKAGE}/firmware/mavlink", glob("firmware/mavlink/*.h")),
+        (f"share/{PACKAGE}/firmware/mavlink/rwbr", glob("firmware/mavlink/rwbr/*.h")),
+        (f"share/{PACKAGE}/firmware/mavlink/minimal", glob("firmware/mavlink/minimal/*.h")),
     ],
     install_requires=["setuptools"],
     zip_safe=True,

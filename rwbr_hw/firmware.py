@@ -20,7 +20,21 @@ from pathlib import Path
 from rwbr_common.model import NOMINAL_PARAMS
 from rwbr_control.tsmc import KappaBounds, TsmcGains
 
-FIRMWARE = Path(__file__).resolve().parents[1] / "firmware"
+
+def _firmware_dir() -> Path:
+    """firmware/ of the source tree, or share/rwbr/firmware of a colcon install."""
+    here = Path(__file__).resolve().parents[1] / "firmware"
+    if here.is_dir():
+        return here
+    try:
+        from ament_index_python.packages import get_package_share_directory
+
+        return Path(get_package_share_directory("rwbr")) / "firmware"
+    except (ImportError, LookupError, ValueError):
+        return here
+
+
+FIRMWARE = _firmware_dir()
 SOURCES = ("rwbr_board.c", "rwbr_tsmc.c")
 CFLAGS = ("-std=c99", "-O2", "-Wall", "-Wextra", "-Werror", "-ffp-contract=off", "-fPIC")
 COUNTERS = (

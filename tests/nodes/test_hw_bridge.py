@@ -214,3 +214,24 @@ def test_keygen_and_board_options(tmp_path):
     assert r.returncode == 2 and "--key-file" in r.stderr
     r = rwbr("up", "--emulate")
     assert r.returncode == 2 and "need --plant hw" in r.stderr
+
+
+def test_hw_launch_file_names_real_executables_and_params():
+    import yaml
+
+    from rwbr_tools.node_config import SCHEMAS
+
+    launch = yaml.safe_load((REPO_ROOT / "launch" / "rwbr_hw.launch.yaml").read_text())["launch"]
+    nodes = [e["node"] for e in launch if "node" in e]
+    assert {n["exec"] for n in nodes} == {"hil_bridge", "tsmc_controller", "radp_learner"}
+    setup = (REPO_ROOT / "setup.py").read_text()
+    assert "hil_bridge = rwbr_hw.bridge_node:main" in setup
+    args = {e["arg"]["name"] for e in launch if "arg" in e}
+    for n in nodes:
+        declared = set(SCHEMAS[n["exec"]].defaults())
+        for p in n["param"]:
+            if "name" in p:
+                assert p["name"] in declared, (n["exec"], p["name"])
+                assert p["value"].removeprefix("$(var ").removesuffix(")") in args
+            else:
+                assert (REPO_ROOT / "config" / f"{n['exec']}.yaml").exists()
