@@ -18,10 +18,10 @@ from __future__ import annotations
 
 import json
 import math
-import socket
 
 import pytest
 from diagnostic_msgs.msg import DiagnosticArray
+from hw_helpers import free_udp_port
 from node_helpers import Collector, Spinner, run_up
 from ros_helpers import RosSession, ros_env
 from sensor_msgs.msg import Imu
@@ -35,12 +35,6 @@ from rwbr_tools.episode import EpisodeConfig, run_episode
 pytestmark = [pytest.mark.ros, pytest.mark.slow]
 
 
-def _free_port() -> int:
-    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
 @pytest.fixture(scope="module")
 def reference():
     ref = run_episode(EpisodeConfig(case=1, controller="rs-tsmc", duration=20.0))
@@ -51,7 +45,7 @@ def reference():
 @pytest.mark.parametrize("split", ["plant", "controller"])
 def test_up_hw_emulated_balances_like_plant_sim(tmp_path, split, reference):
     env = ros_env(tmp_path)
-    robot, listen = _free_port(), _free_port()
+    robot, listen = free_udp_port(), free_udp_port()
     s = run_up(
         env,
         tmp_path,
@@ -60,7 +54,10 @@ def test_up_hw_emulated_balances_like_plant_sim(tmp_path, split, reference):
         *("--robot", f"127.0.0.1:{robot}", "--listen", f"127.0.0.1:{listen}"),
         *("--domain-id", env["ROS_DOMAIN_ID"]),
     )
-    info = f"{s['_stdout']}\n{s['_stderr']}"
+    logs = sorted((tmp_path / "up_logs").glob("*.log"))
+    info = f"{s['_stdout']}\n{s['_stderr']}\n" + "\n".join(
+        f"--- {p.name}\n{p.read_text(errors='replace')[-1500:]}" for p in logs
+    )
     assert s["_rc"] == 0 and s["completed"] and not s["fell"], info
     assert set(s["exit_codes"].values()) == {0}, s["exit_codes"]
     assert s["board"]["boots"] == 1 and not s["board"]["fell"]
@@ -120,7 +117,7 @@ def _stats(path) -> dict:
 def test_loss_jitter_and_reboot(tmp_path):
     key = tmp_path / "k.key"
     write_key(key)
-    listen, robot = _free_port(), _free_port()
+    listen, robot = free_udp_port(), free_udp_port()
     stats = tmp_path / "board.json"
     with RosSession(tmp_path) as ros:
         spin, diags = _start_pc(ros, key, listen, robot)
@@ -168,7 +165,7 @@ def test_loss_jitter_and_reboot(tmp_path):
 def test_fuzz_kill_restart_and_watchdog(tmp_path):
     key = tmp_path / "k.key"
     write_key(key)
-    listen, robot = _free_port(), _free_port()
+    listen, robot = free_udp_port(), free_udp_port()
     stats1, stats2 = tmp_path / "b1.json", tmp_path / "b2.json"
     with RosSession(tmp_path) as ros:
         spin, diags = _start_pc(ros, key, listen, robot)

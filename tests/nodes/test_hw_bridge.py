@@ -13,18 +13,13 @@ import sys
 import time
 
 import pytest
+from hw_helpers import free_udp_port
 from ros_helpers import REPO_ROOT, ros_env
 
 from rwbr_hw.keyfile import write_key
 from rwbr_hw.link import BOARD_COMPONENT, BOARD_SYSTEM, LinkTx
 
 pytestmark = pytest.mark.ros
-
-
-def _free_port() -> int:
-    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
 
 
 @pytest.fixture
@@ -64,7 +59,7 @@ def test_bad_parameters_refuse_to_start(context, tmp_path):
     loose = tmp_path / "loose.key"
     write_key(loose)
     os.chmod(loose, 0o644)
-    port = f"listen_port:={_free_port()}"
+    port = f"listen_port:={free_udp_port()}"
     cases = [
         (("robot_port:=0", "allow_unsigned:=true", port), "robot_port must be a UDP port"),
         (("listen_port:=70000", "allow_unsigned:=true"), "listen_port must be a UDP port"),
@@ -108,7 +103,7 @@ def test_send_errors_are_counted_and_reported_not_fatal(context):
 
     # sending to the broadcast address without SO_BROADCAST fails (EACCES) on every heartbeat
     ctx = context(
-        "robot_host:=255.255.255.255", "allow_unsigned:=true", f"listen_port:={_free_port()}"
+        "robot_host:=255.255.255.255", "allow_unsigned:=true", f"listen_port:={free_udp_port()}"
     )
     node = _bridge(ctx)
     ex = SingleThreadedExecutor(context=ctx)
@@ -140,7 +135,7 @@ def test_datagrams_over_udp_published_or_refused(context, tmp_path):
     secret = write_key(key)
     board = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
     board.bind(("127.0.0.1", 0))
-    listen = _free_port()
+    listen = free_udp_port()
     ctx = context(
         f"key_file:={key}",
         f"listen_port:={listen}",
