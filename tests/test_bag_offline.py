@@ -10,59 +10,16 @@ import json
 import math
 from pathlib import Path
 
-import numpy as np
 import pytest
-from rosbags.typesys import Stores, get_typestore
+from bag_helpers import STORE, T, bag_writer, imu, named, stamp
 
 from msg_defs import CONTROL_TELEMETRY, GAIN_CORRECTION, IMU, LEARNER_TELEMETRY, TOPICS
 from msg_defs.fields import CONTROL_FIELDS, LEARNER_FIELDS
-from msg_defs.qos import to_yaml_dict
 from rwbr_bag import schema
 from rwbr_bag.info import bag_info, format_info
 from rwbr_bag.reader import iter_messages
 from rwbr_bag.recover import recover_bag
 from rwbr_bag.topics import select_topics
-from rwbr_bag.writer import BagWriter
-
-STORE = get_typestore(Stores.ROS2_JAZZY)
-T = STORE.types
-
-
-def _stamp(ns: int):
-    return T["builtin_interfaces/msg/Time"](sec=ns // 10**9, nanosec=ns % 10**9)
-
-
-def _named(ns: int, fields: tuple[str, ...], values: dict[str, float]) -> bytes:
-    msg = T["sensor_msgs/msg/JointState"](
-        header=T["std_msgs/msg/Header"](stamp=_stamp(ns), frame_id=""),
-        name=list(fields),
-        position=np.array([values.get(f, math.nan) for f in fields], dtype=np.float64),
-        velocity=np.array([], dtype=np.float64),
-        effort=np.array([], dtype=np.float64),
-    )
-    return bytes(STORE.serialize_cdr(msg, "sensor_msgs/msg/JointState"))
-
-
-def _imu(ns: int, i: int) -> bytes:
-    vec, quat = T["geometry_msgs/msg/Vector3"], T["geometry_msgs/msg/Quaternion"]
-    cov = np.zeros(9, dtype=np.float64)
-    m = T["sensor_msgs/msg/Imu"](
-        header=T["std_msgs/msg/Header"](stamp=_stamp(ns), frame_id="base_link"),
-        orientation=quat(x=0.0, y=0.0, z=0.0, w=1.0),
-        orientation_covariance=cov,
-        angular_velocity=vec(x=float(i), y=0.0, z=0.0),
-        angular_velocity_covariance=cov,
-        linear_acceleration=vec(x=0.0, y=0.0, z=0.0),
-        linear_acceleration_covariance=cov,
-    )
-    return bytes(STORE.serialize_cdr(m, "sensor_msgs/msg/Imu"))
-
-
-def _writer(path: Path, **kw: object) -> BagWriter:
-    w = BagWriter(path, **kw)  # type: ignore[arg-type]
-    for t in TOPICS:
-        w.add_topic(t.name, t.type, [to_yaml_dict(t.qos)])
-    return w
 
 
 def test_schema_text_and_hash() -> None:
@@ -95,10 +52,10 @@ def test_split_by_size_and_duration_reads_back(tmp_path: Path) -> None:
     from rosbags.rosbag2 import Reader
 
     for kw, name in (({"max_file_bytes": 30_000}, "size"), ({"max_file_duration_s": 1.0}, "dur")):
-        w = _writer(tmp_path / name, chunk_size=4096, **kw)
+        w = bag_writer(tmp_path / name, chunk_size=4096, **kw)
         for i in range(2000):
             ns = 10**9 + i * 2_000_000  # 500 Hz, 4 s
-            w.write(IMU.name, _imu(ns, i), ns, ns - 1000, i)
+            w.write(IMU.name, imu(ns, i), ns, ns - 1000, i)
         meta = w.close()
         assert len(meta.files) >= 3, name
         assert meta.message_count == 2000
@@ -112,9 +69,9 @@ def test_split_by_size_and_duration_reads_back(tmp_path: Path) -> None:
 
 def test_recover_truncated_file_keeps_prefix(tmp_path: Path) -> None:
     src = tmp_path / "src"
-    w = _writer(src, chunk_size=4096, flush_period_s=0)
+    w = bag_writer(src, chunk_size=4096, flush_period_s=0)
     for i in range(3000):
-        w.write(IMU.name, _imu(10**9 + i * 1000, i), 10**9 + i * 1000)
+        w.write(IMU.name, imu(10**9 + i * 1000, i), 10**9 + i * 1000)
     w.flush()
     data = w.current_path.read_bytes()  # type: ignore[union-attr]
     w.close()
@@ -142,7 +99,7 @@ def _telemetry_bag(path: Path, tamper: bool = False) -> Path:
     from rwbr_learner.base import ControlSample
     from rwbr_learner.factory import make_learner
 
-    w = _writer(path)
+    w = bag_writer(path)
     learner = make_learner("s-tsmc")
     period = 1.0 / 25.0
     next_t = 0.0
@@ -163,7 +120,7 @@ def _telemetry_bag(path: Path, tamper: bool = False) -> Path:
             tau=0.01 * x1,
             V_c=0.001 * k,
         )
-        w.write(CONTROL_TELEMETRY.name, _named(ns, CONTROL_FIELDS, v), ns)
+        w.write(CONTROL_TELEMETRY.name, named(ns, CONTROL_FIELDS, v), ns)
         sample = ControlSample(t, x1, x2, v["s"], v["zeta1"], v["zeta2"], v["u_tsmc"], 0.0, v["u"])
         learner.observe(sample)
         if t >= next_t - 1e-6:
@@ -173,7 +130,7 @@ def _telemetry_bag(path: Path, tamper: bool = False) -> Path:
             if tamper and k == 100:
                 ka += 0.01
             m = T["geometry_msgs/msg/Vector3Stamped"](
-                header=T["std_msgs/msg/Header"](stamp=_stamp(ns), frame_id="base_link"),
+                header=T["std_msgs/msg/Header"](stamp=stamp(ns), frame_id="base_link"),
                 vector=T["geometry_msgs/msg/Vector3"](x=ka, y=kb, z=0.1),
             )
             w.write(
@@ -181,7 +138,7 @@ def _telemetry_bag(path: Path, tamper: bool = False) -> Path:
             )
             lv = dict.fromkeys(LEARNER_FIELDS, 0.0)
             lv.update(t=t, Wc_norm=1 + 0.01 * k, Wa_norm=2 - 0.01 * k)
-            w.write(LEARNER_TELEMETRY.name, _named(ns, LEARNER_FIELDS, lv), ns + 2000)
+            w.write(LEARNER_TELEMETRY.name, named(ns, LEARNER_FIELDS, lv), ns + 2000)
     w.close()
     return path
 
