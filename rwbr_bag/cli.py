@@ -1,6 +1,9 @@
 """Subcommands of the ``rwbr`` command: ``bag info|recover|record``, ``replay``, ``plot``.
 
 Registered by :func:`register`; heavy imports (rclpy, matplotlib) happen only when a command runs.
+A bag that cannot be read raises :class:`rwbr_bag.errors.BagError` (a ``ValueError``) in the
+readers; ``rwbr_tools.cli.main`` prints its one line and exits 2, for every command alike.
+Exit codes of ``bag info``: 0 intact, 1 damaged or incomplete (the report says what), 2 unreadable.
 """
 
 from __future__ import annotations
@@ -13,8 +16,9 @@ from pathlib import Path
 def _info(args: argparse.Namespace) -> int:
     from rwbr_bag.info import bag_info, format_info
 
-    print(format_info(bag_info(args.bag)))
-    return 0
+    info = bag_info(args.bag)
+    print(format_info(info))
+    return 0 if info.complete else 1
 
 
 def _recover(args: argparse.Namespace) -> int:
@@ -76,14 +80,17 @@ def register(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[ty
     bag_sub = bag.add_subparsers(dest="bag_command", metavar="BAG_COMMAND")
     bag.set_defaults(func=lambda _args: (bag.print_help(), 2)[1])
 
-    info = bag_sub.add_parser("info", help="topics, types, counts, rates, duration and size")
+    info = bag_sub.add_parser(
+        "info", help="topics, types, counts, rates, duration, size; checks every chunk's CRC"
+    )
     info.add_argument("bag", type=Path, help="bag directory or .mcap file")
     info.set_defaults(func=_info)
 
     recover = bag_sub.add_parser(
-        "recover", help="complete a bag left by a killed recorder (keeps all complete chunks)"
+        "recover",
+        help="repair a killed or damaged bag: keep every chunk that passes its CRC, drop the rest",
     )
-    recover.add_argument("bag", type=Path, help="bag directory")
+    recover.add_argument("bag", type=Path, help="bag directory or .mcap file")
     recover.add_argument(
         "--keep-original", action="store_true", help="keep each rewritten file as .mcap.orig"
     )

@@ -1,4 +1,11 @@
-"""``rwbr bag info``: topics, types, counts, rates, duration and size of a bag (no ROS needed)."""
+"""``rwbr bag info``: topics, types, counts, rates, duration and size of a bag, and its integrity
+(no ROS needed).
+
+Every file is scanned by :func:`rwbr_bag.integrity.scan_file`: each chunk is decompressed and its
+CRC checked, as are the data-section and summary CRCs. Counts, times and rates are those of the
+messages in good chunks, i.e. what ``rwbr bag recover`` keeps; bad chunks are listed with their
+index, offset, log-time range, message count and topics.
+"""
 
 from __future__ import annotations
 
@@ -6,11 +13,9 @@ import datetime as dt
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from mcap.reader import make_reader
-
+from rwbr_bag.integrity import BadChunk, ChannelStats, scan_file
 from rwbr_bag.metadata import METADATA_FILE, read_metadata
 from rwbr_bag.reader import bag_files
-from rwbr_bag.recover import is_complete, salvage
 
 
 @dataclass
@@ -30,8 +35,12 @@ class FileInfo:
 
     name: str
     size: int
-    complete: bool
+    complete: bool  # finished, every CRC good, nothing dropped
     message_count: int
+    chunks: int = 0
+    unchecked_chunks: int = 0  # without a CRC to check
+    bad_chunks: list[BadChunk] = field(default_factory=list)
+    problems: list[str] = field(default_factory=list)
 
 
 @dataclass
@@ -47,6 +56,7 @@ class BagInfo:
     storage_identifier: str = "mcap"
     ros_distro: str = ""
     has_metadata: bool = False
+    metadata_problem: str = ""
 
     @property
     def size(self) -> int:
@@ -57,89 +67,62 @@ class BagInfo:
         return (self.end_ns - self.start_ns) * 1e-9
 
     @property
+    def is_directory(self) -> bool:
+        return self.path.is_dir()
+
+    @property
     def complete(self) -> bool:
-        return self.has_metadata and all(f.complete for f in self.files)
-
-
-def _index_times(path: Path) -> dict[int, tuple[int, int]]:
-    """Per channel id: first and last log time, from the message indexes (no decompression)."""
-    from mcap.data_stream import ReadDataStream
-    from mcap.records import MessageIndex
-
-    out: dict[int, tuple[int, int]] = {}
-    with open(path, "rb") as f:
-        summary = make_reader(f).get_summary()
-        if summary is None:
-            return out
-        for ci in summary.chunk_indexes:
-            for cid, offset in ci.message_index_offsets.items():
-                f.seek(offset + 9)  # opcode (1) + record length (8)
-                mi = MessageIndex.read(ReadDataStream(f))
-                if not mi.records:
-                    continue
-                times = [t for t, _ in mi.records]
-                lo, hi = min(times), max(times)
-                if cid in out:
-                    lo, hi = min(lo, out[cid][0]), max(hi, out[cid][1])
-                out[cid] = (lo, hi)
-    return out
+        """Every file intact, and a bag directory has its metadata.yaml."""
+        return (self.has_metadata or not self.is_directory) and all(f.complete for f in self.files)
 
 
 @dataclass
 class _Acc:
     type: str
     fmt: str
-    count: int = 0
-    first: int | None = None
-    last: int | None = None
-
-    def add(self, count: int, first: int | None, last: int | None) -> None:
-        self.count += count
-        if first is not None:
-            self.first = first if self.first is None else min(self.first, first)
-        if last is not None:
-            self.last = last if self.last is None else max(self.last, last)
+    stats: ChannelStats = field(default_factory=ChannelStats)
 
 
 def bag_info(bag: str | Path) -> BagInfo:
-    """Collect :class:`BagInfo` from the files' summaries (counting what a killed file holds)."""
+    """Collect :class:`BagInfo`, checking every chunk of every file."""
     bag = Path(bag)
-    info = BagInfo(bag, has_metadata=(bag / METADATA_FILE).is_file())
+    files = bag_files(bag)
+    info = BagInfo(bag, has_metadata=bag.is_dir() and (bag / METADATA_FILE).is_file())
     if info.has_metadata:
-        info.ros_distro = read_metadata(bag).ros_distro
+        try:
+            info.ros_distro = read_metadata(bag).ros_distro
+        except ValueError as exc:
+            info.has_metadata, info.metadata_problem = False, str(exc)
     acc: dict[str, _Acc] = {}
-    for path in bag_files(bag):
-        complete = is_complete(path)
-        if complete:
-            with open(path, "rb") as f:
-                summary = make_reader(f).get_summary()
-            assert summary is not None
-            counts = dict(summary.statistics.channel_message_counts) if summary.statistics else {}
-            times = _index_times(path)
-            channels, schemas = summary.channels, summary.schemas
-        else:
-            s = salvage(path)
-            counts, times = {}, {}
-            for m in s.messages:
-                counts[m.channel_id] = counts.get(m.channel_id, 0) + 1
-                lo, hi = times.get(m.channel_id, (m.log_time, m.log_time))
-                times[m.channel_id] = (min(lo, m.log_time), max(hi, m.log_time))
-            channels, schemas = s.channels, s.schemas
-        for cid, ch in channels.items():
-            typ = schemas[ch.schema_id].name if ch.schema_id in schemas else ""
-            a = acc.setdefault(ch.topic, _Acc(typ, ch.message_encoding))
-            first, last = times.get(cid, (None, None))
-            a.add(counts.get(cid, 0), first, last)
-        info.files.append(FileInfo(path.name, path.stat().st_size, complete, sum(counts.values())))
-    firsts = [a.first for a in acc.values() if a.first is not None]
-    lasts = [a.last for a in acc.values() if a.last is not None]
+    for path in files:
+        scan = scan_file(path)
+        for cid, ch in scan.channels.items():
+            schema = scan.schemas.get(ch.schema_id)
+            a = acc.setdefault(ch.topic, _Acc(schema.name if schema else "", ch.message_encoding))
+            if cid in scan.stats:
+                a.stats.merge(scan.stats[cid])
+        info.files.append(
+            FileInfo(
+                path.name,
+                scan.size,
+                scan.intact,
+                scan.message_count,
+                scan.chunks,
+                scan.unchecked_chunks,
+                scan.bad_chunks,
+                scan.problems,
+            )
+        )
+    firsts = [a.stats.first for a in acc.values() if a.stats.first is not None]
+    lasts = [a.stats.last for a in acc.values() if a.stats.last is not None]
     info.start_ns = min(firsts, default=0)
     info.end_ns = max(lasts, default=0)
     info.message_count = sum(f.message_count for f in info.files)
     for name, a in acc.items():
-        span = (a.last - a.first) * 1e-9 if a.first is not None and a.last is not None else 0.0
-        rate = (a.count - 1) / span if a.count > 1 and span > 0 else 0.0
-        info.topics.append(TopicInfo(name, a.type, a.count, rate, a.fmt))
+        s = a.stats
+        span = (s.last - s.first) * 1e-9 if s.first is not None and s.last is not None else 0.0
+        rate = (s.count - 1) / span if s.count > 1 and span > 0 else 0.0
+        info.topics.append(TopicInfo(name, a.type, s.count, rate, a.fmt))
     return info
 
 
@@ -176,11 +159,27 @@ def format_info(info: BagInfo) -> str:
             f"{head}Topic: {t.name:<{width}} | Type: {t.type:<{twidth}} | Count: {t.count:>7} | "
             f"Rate: {t.rate_hz:8.2f} Hz | Serialization Format: {t.serialization_format}"
         )
+    chunks = sum(f.chunks for f in info.files)
+    n_bad = sum(len(f.bad_chunks) for f in info.files)
+    unchecked = sum(f.unchecked_chunks for f in info.files)
+    lines.append(
+        f"Chunks:            {chunks}, "
+        + (f"{n_bad} bad" if n_bad else "all CRCs good")
+        + (f" ({unchecked} without CRC)" if unchecked else "")
+    )
+    damage = [
+        f"{f.name}: {d}"
+        for f in info.files
+        for d in f.problems + [b.describe() for b in f.bad_chunks]
+    ]
+    if info.metadata_problem:
+        damage.append(info.metadata_problem)
+    for i, d in enumerate(damage):
+        lines.append(("Damage:            " if i == 0 else " " * 19) + d)
     if not info.complete:
         bad = [f.name for f in info.files if not f.complete]
-        what = f"incomplete files {bad}" if bad else "no metadata.yaml"
+        what = f"damaged or incomplete files {bad}" if bad else f"no {METADATA_FILE}"
         lines.append(
-            f"WARNING: {what} (recorder killed?); counts above are what "
-            f"`rwbr bag recover {info.path}` would keep"
+            f"WARNING: {what}; counts above are what `rwbr bag recover {info.path}` would keep"
         )
     return "\n".join(lines)

@@ -14,6 +14,8 @@ from typing import Any
 
 import yaml
 
+from rwbr_bag.errors import BagError
+
 METADATA_FILE = "metadata.yaml"
 VERSION = 9
 ROS_DISTRO = "jazzy"
@@ -188,5 +190,9 @@ def write_metadata(bag_dir: str | Path, meta: BagMetadata) -> Path:
 
 
 def read_metadata(bag_dir: str | Path) -> BagMetadata:
-    """Read ``metadata.yaml`` of a bag directory."""
-    return BagMetadata.from_dict(yaml.safe_load((Path(bag_dir) / METADATA_FILE).read_text()))
+    """Read ``metadata.yaml`` of a bag directory (:class:`BagError` if it is not one)."""
+    path = Path(bag_dir) / METADATA_FILE
+    try:
+        return BagMetadata.from_dict(yaml.safe_load(path.read_text()))
+    except (OSError, UnicodeDecodeError, yaml.YAMLError, KeyError, TypeError, ValueError) as exc:
+        raise BagError(f"{path}: not a rosbag2 metadata file ({type(exc).__name__})") from exc

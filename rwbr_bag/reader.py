@@ -2,6 +2,11 @@
 
 Works on a bag directory (``metadata.yaml`` + ``.mcap`` files, or just the ``.mcap`` files) and on
 a bare ``.mcap`` file. Decoding uses mcap-ros2-support's dynamic CDR decoder, so no rclpy.
+
+Reading is strict: chunk CRCs are checked as the chunks are read, and a missing path, a file that
+is not MCAP, an unfinished file (no summary) or a bad chunk raises
+:class:`~rwbr_bag.errors.BagError` with one line that says what is wrong (the damage as
+:mod:`rwbr_bag.integrity` describes it) and that ``rwbr bag recover`` repairs it.
 """
 
 from __future__ import annotations
@@ -9,13 +14,17 @@ from __future__ import annotations
 import math
 import re
 from collections.abc import Iterable, Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import IO, Any
 
 import yaml
-from mcap.reader import make_reader
+from mcap.reader import McapReader, make_reader
+from mcap.summary import Summary
 
+from rwbr_bag.errors import READ_ERRORS, RECOVER_HINT, BagError
+from rwbr_bag.integrity import damage_error, read_mcap_bytes
 from rwbr_bag.metadata import METADATA_FILE, read_metadata
 
 
@@ -52,28 +61,53 @@ def bag_files(bag: str | Path) -> list[Path]:
     bag = Path(bag)
     if bag.is_file():
         return [bag]
+    if not bag.exists():
+        raise BagError(f"{bag}: no such file or directory")
     if not bag.is_dir():
-        raise FileNotFoundError(f"no bag at {bag}")
+        raise BagError(f"{bag}: neither a bag directory nor an .mcap file")
     listed: list[Path] = []
     if (bag / METADATA_FILE).is_file():
-        listed = [bag / f.path for f in read_metadata(bag).files if (bag / f.path).is_file()]
+        try:
+            listed = [bag / f.path for f in read_metadata(bag).files if (bag / f.path).is_file()]
+        except BagError:  # metadata.yaml is derived data: find the files by name instead
+            listed = []
     # files not (yet) in metadata.yaml too, e.g. the one being written when a recorder was killed
     extra = [p for p in sorted(bag.glob("*.mcap"), key=_file_index) if p not in listed]
     files = listed + extra
     if not files:
-        raise FileNotFoundError(f"no .mcap files in {bag}")
+        raise BagError(f"{bag}: no .mcap file in this directory")
     return files
+
+
+@contextmanager
+def open_mcap(path: Path) -> Iterator[tuple[IO[bytes], McapReader, Summary]]:
+    """An mcap reader that checks chunk CRCs, with the file's summary; library errors inside the
+    block become a :class:`BagError` that describes the damage."""
+    try:
+        f = open(path, "rb")  # noqa: SIM115 - closed below
+    except OSError:
+        read_mcap_bytes(path)  # raises the BagError that says why
+        raise
+    with f:
+        try:
+            reader = make_reader(f, validate_crcs=True)
+            summary = reader.get_summary()
+            if summary is None:
+                raise BagError(f"{path}: incomplete: no summary (recorder killed?); {RECOVER_HINT}")
+            yield f, reader, summary
+        except READ_ERRORS as exc:
+            if isinstance(exc, BagError):
+                raise
+            raise damage_error(path) from exc
 
 
 def channels(bag: str | Path) -> dict[str, ChannelInfo]:
     """Topic name to :class:`ChannelInfo`, from the summaries of the bag's files."""
     out: dict[str, ChannelInfo] = {}
     for path in bag_files(bag):
-        with open(path, "rb") as f:
-            summary = make_reader(f).get_summary()
-        if summary is None:
-            continue
-        for ch in summary.channels.values():
+        with open_mcap(path) as (_f, _reader, summary):
+            chans = list(summary.channels.values())
+        for ch in chans:
             if ch.topic in out:
                 continue
             schema = summary.schemas.get(ch.schema_id)
@@ -98,8 +132,7 @@ def iter_messages(
     order."""
     wanted = list(topics) if topics is not None else None
     for path in bag_files(bag):
-        with open(path, "rb") as f:
-            reader = make_reader(f)
+        with open_mcap(path) as (_f, reader, _summary):
             for schema, channel, message in reader.iter_messages(
                 topics=wanted, start_time=start_ns, end_time=end_ns, log_time_order=True
             ):

@@ -1,48 +1,40 @@
-"""Recover a bag left by a hard kill (SIGKILL, power cut of the process): ``rwbr bag recover``.
+"""Repair a bag: ``rwbr bag recover BAG_DIR`` or ``rwbr bag recover FILE.mcap``.
 
 A killed recorder leaves its last ``.mcap`` file without summary and footer, possibly ending in a
-half-written chunk, and maybe no ``metadata.yaml``. Recovery reads each such file record by
-record, keeps every schema, channel and message up to the last chunk that is complete and passes
-its CRC, and rewrites the file as a complete MCAP (summary, indexes, ``rosbag2`` metadata
-record). Complete files are left alone. ``metadata.yaml`` is then rebuilt from all files.
+half-written chunk, and maybe no ``metadata.yaml``; a disk or a copy can flip bytes anywhere.
+Each file is scanned by :func:`rwbr_bag.integrity.scan_file`: every chunk whose CRC (and
+decompression) is good is kept, before and after any bad one; bad chunks and unreadable stretches
+are dropped, counted and reported. A file that is not intact is rewritten as a complete MCAP
+(summary, indexes, CRCs, ``rosbag2`` metadata record) from what was kept; intact files are left
+alone. ``metadata.yaml`` is then rebuilt from the kept messages of all files: counts, start time
+and duration are those of the messages that are really in the bag.
+
+Given a ``.mcap`` file that belongs to a bag directory (``metadata.yaml`` there, or the rosbag2
+name ``<dir>_<i>.mcap``), the whole bag directory is recovered. A loose ``.mcap`` file elsewhere
+is rewritten in place, and no ``metadata.yaml`` is written next to it (its metadata is in the
+file's ``rosbag2`` record).
 """
 
 from __future__ import annotations
 
 import os
-import struct
+import re
 from dataclasses import dataclass, field
-from io import BytesIO
 from pathlib import Path
 
-from mcap.data_stream import ReadDataStream
-from mcap.opcode import Opcode
-from mcap.reader import make_reader
-from mcap.records import Channel, Chunk, Header, Message, Schema
-from mcap.stream_reader import MAGIC_SIZE, breakup_chunk
-from mcap.writer import CompressionType, Writer
+import yaml
 
-from rwbr_bag.metadata import BagMetadata, FileRecord, TopicRecord, write_metadata
+from rwbr_bag.integrity import BadChunk, ChannelStats, FileScan, scan_file
+from rwbr_bag.metadata import (
+    METADATA_FILE,
+    BagMetadata,
+    FileRecord,
+    TopicRecord,
+    read_metadata,
+    write_metadata,
+)
 from rwbr_bag.reader import bag_files
-from rwbr_bag.writer import DEFAULT_CHUNK_SIZE, LIBRARY, PROFILE
-
-MAGIC = b"\x89MCAP0\r\n"
-
-
-@dataclass
-class Salvage:
-    """What could be read from one (possibly truncated) MCAP file."""
-
-    profile: str = PROFILE
-    library: str = LIBRARY
-    schemas: dict[int, Schema] = field(default_factory=dict)
-    channels: dict[int, Channel] = field(default_factory=dict)
-    messages: list[Message] = field(default_factory=list)
-    chunks: int = 0
-    good_bytes: int = 0  # bytes up to the end of the last record kept
-    total_bytes: int = 0
-    complete: bool = False  # reached the footer
-    stop_reason: str = ""
+from rwbr_bag.writer import LIBRARY, PROFILE, mcap_writer
 
 
 @dataclass
@@ -54,7 +46,8 @@ class FileRecovery:
     messages_kept: int
     chunks_kept: int
     bytes_dropped: int
-    stop_reason: str = ""
+    bad_chunks: list[BadChunk] = field(default_factory=list)
+    problems: list[str] = field(default_factory=list)
 
 
 @dataclass
@@ -64,6 +57,7 @@ class RecoveryReport:
     bag_dir: Path
     files: list[FileRecovery]
     metadata: BagMetadata
+    metadata_file: Path | None  # None for a loose .mcap file
 
     @property
     def messages_kept(self) -> int:
@@ -74,96 +68,32 @@ class RecoveryReport:
         lines = []
         for f in self.files:
             if f.was_complete:
-                lines.append(f"{f.path}: complete, {f.messages_kept} messages, left as is")
-            else:
                 lines.append(
-                    f"{f.path}: recovered {f.messages_kept} messages in {f.chunks_kept} complete "
-                    f"chunks, dropped {f.bytes_dropped} trailing bytes ({f.stop_reason})"
+                    f"{f.path}: complete, {f.messages_kept} messages in {f.chunks_kept} chunks, "
+                    "CRCs good, left as is"
                 )
+                continue
+            lines.append(
+                f"{f.path}: rewritten with {f.messages_kept} messages from {f.chunks_kept} good "
+                f"chunks; dropped {len(f.bad_chunks)} bad chunks, {f.bytes_dropped} B in all"
+            )
+            lines += [f"  dropped {b.describe()}" for b in f.bad_chunks]
+            lines += [f"  {p}" for p in f.problems]
+        where = (
+            f"wrote {self.metadata_file}"
+            if self.metadata_file
+            else "no metadata.yaml (a loose file)"
+        )
         lines.append(
-            f"kept {self.messages_kept} messages on {len(self.metadata.topics)} topics; "
-            f"wrote {self.bag_dir / 'metadata.yaml'}"
+            f"kept {self.messages_kept} messages on {len(self.metadata.topics)} topics; {where}"
         )
         return "\n".join(lines)
 
 
-def salvage(path: str | Path) -> Salvage:
-    """Read a file record by record, stopping at the first truncated or corrupt record."""
-    data = Path(path).read_bytes()
-    out = Salvage(total_bytes=len(data))
-    if data[:MAGIC_SIZE] != MAGIC:
-        out.stop_reason = "not an MCAP file"
-        return out
-    pos = out.good_bytes = MAGIC_SIZE
-    while True:
-        if pos + 9 > len(data):
-            out.stop_reason = "end of file" if pos == len(data) else "truncated record header"
-            break
-        opcode = data[pos]
-        (length,) = struct.unpack_from("<Q", data, pos + 1)
-        end = pos + 9 + length
-        if end > len(data):
-            out.stop_reason = f"truncated record (opcode {opcode:#x})"
-            break
-        body = ReadDataStream(BytesIO(data[pos + 9 : end]))
-        try:
-            if opcode == Opcode.HEADER:
-                h = Header.read(body)
-                out.profile, out.library = h.profile, h.library
-            elif opcode == Opcode.SCHEMA:
-                s = Schema.read(body)
-                out.schemas[s.id] = s
-            elif opcode == Opcode.CHANNEL:
-                c = Channel.read(body)
-                out.channels[c.id] = c
-            elif opcode == Opcode.MESSAGE:
-                out.messages.append(Message.read(body, length))
-            elif opcode == Opcode.CHUNK:
-                records = breakup_chunk(Chunk.read(body), validate_crc=True)
-                for r in records:
-                    if isinstance(r, Schema):
-                        out.schemas[r.id] = r
-                    elif isinstance(r, Channel):
-                        out.channels[r.id] = r
-                    elif isinstance(r, Message):
-                        out.messages.append(r)
-                out.chunks += 1
-            elif opcode in (Opcode.DATA_END, Opcode.FOOTER):
-                out.complete = opcode == Opcode.FOOTER
-                out.good_bytes = end
-                out.stop_reason = "end of data section"
-                break
-        except Exception as exc:  # any parse failure ends the readable part
-            out.stop_reason = f"corrupt record (opcode {opcode:#x}): {type(exc).__name__}"
-            break
-        pos = out.good_bytes = end
-    return out
-
-
-def is_complete(path: str | Path) -> bool:
-    """True if the file has a readable summary and footer."""
-    try:
-        with open(path, "rb") as f:
-            return make_reader(f).get_summary() is not None
-    except Exception:
-        return False
-
-
-def _stats(messages: list[Message]) -> tuple[int, int]:
-    if not messages:
-        return 0, 0
-    start = min(m.log_time for m in messages)
-    return start, max(m.log_time for m in messages) - start
-
-
-def _topics_from_channels(
-    channels: dict[int, Channel], schemas: dict[int, Schema], counts: dict[int, int]
-) -> list[TopicRecord]:
-    import yaml
-
+def _topics(scan: FileScan) -> list[TopicRecord]:
     out = []
-    for cid, ch in sorted(channels.items()):
-        schema = schemas.get(ch.schema_id)
+    for cid, ch in sorted(scan.channels.items()):
+        schema = scan.schemas.get(ch.schema_id)
         qos = yaml.safe_load(ch.metadata.get("offered_qos_profiles", "") or "[]") or []
         out.append(
             TopicRecord(
@@ -171,25 +101,11 @@ def _topics_from_channels(
                 type=schema.name if schema else "",
                 offered_qos_profiles=list(qos),
                 type_description_hash=ch.metadata.get("topic_type_hash", ""),
-                message_count=counts.get(cid, 0),
+                message_count=scan.stats.get(cid, ChannelStats()).count,
                 serialization_format=ch.message_encoding,
             )
         )
     return out
-
-
-def scan_complete(path: Path) -> tuple[FileRecord, list[TopicRecord]]:
-    """File record and per-topic counts of a complete file, from its summary."""
-    with open(path, "rb") as f:
-        summary = make_reader(f).get_summary()
-    assert summary is not None
-    st = summary.statistics
-    counts = dict(st.channel_message_counts) if st else {}
-    n = st.message_count if st else 0
-    start = st.message_start_time if st and n else 0
-    dur = st.message_end_time - st.message_start_time if st and n else 0
-    topics = _topics_from_channels(summary.channels, summary.schemas, counts)
-    return FileRecord(path.name, start, dur, n), topics
 
 
 def _merge(into: dict[str, TopicRecord], topics: list[TopicRecord]) -> None:
@@ -200,11 +116,11 @@ def _merge(into: dict[str, TopicRecord], topics: list[TopicRecord]) -> None:
             into[t.name] = t
 
 
-def _rewrite(path: Path, s: Salvage, meta: BagMetadata, keep_original: bool) -> None:
+def _rewrite(path: Path, s: FileScan, meta: BagMetadata, keep_original: bool) -> None:
     tmp = path.with_name(path.name + ".recovering")
     with open(tmp, "wb") as f:
-        w = Writer(f, chunk_size=DEFAULT_CHUNK_SIZE, compression=CompressionType.ZSTD)
-        w.start(profile=s.profile, library=s.library)
+        w = mcap_writer(f)
+        w.start(profile=s.profile or PROFILE, library=s.library or LIBRARY)
         schema_ids = {
             sid: w.register_schema(sc.name, sc.encoding, sc.data)
             for sid, sc in sorted(s.schemas.items())
@@ -224,43 +140,50 @@ def _rewrite(path: Path, s: Salvage, meta: BagMetadata, keep_original: bool) -> 
     os.replace(tmp, path)
 
 
-def recover_bag(bag_dir: str | Path, keep_original: bool = False) -> RecoveryReport:
-    """Make every file of ``bag_dir`` complete and write ``metadata.yaml``."""
-    bag_dir = Path(bag_dir)
-    files = bag_files(bag_dir)
+def _in_bag_dir(path: Path) -> bool:
+    """True if the file ``path`` is a storage file of the bag directory it lies in."""
+    if re.fullmatch(rf"{re.escape(path.parent.name)}_\d+\.mcap", path.name):
+        return True
+    if not (path.parent / METADATA_FILE).is_file():
+        return False
+    try:
+        return path.name in {f.path for f in read_metadata(path.parent).files}
+    except ValueError:
+        return False
+
+
+def recover_bag(target: str | Path, keep_original: bool = False) -> RecoveryReport:
+    """Make every file of the bag ``target`` (a directory or a ``.mcap`` file) intact and write
+    ``metadata.yaml``; :class:`~rwbr_bag.errors.BagError` if a file is not MCAP at all."""
+    target = Path(target)
+    loose = target.is_file() and not _in_bag_dir(target)
+    bag_dir = target.parent if target.is_file() else target
+    files = [target] if loose else bag_files(bag_dir)
+    scans = [scan_file(p) for p in files]  # all checked before anything is written
     records: list[FileRecord] = []
     topics: dict[str, TopicRecord] = {}
     reports: list[FileRecovery] = []
-    pending: list[tuple[Path, Salvage]] = []
-    for path in files:
-        if is_complete(path):
-            rec, file_topics = scan_complete(path)
-            records.append(rec)
-            _merge(topics, file_topics)
-            reports.append(FileRecovery(path.name, True, rec.message_count, 0, 0))
-            continue
-        s = salvage(path)
-        # messages whose channel was lost with a corrupt chunk cannot be kept
-        s.messages = [m for m in s.messages if m.channel_id in s.channels]
-        counts: dict[int, int] = {}
-        for m in s.messages:
-            counts[m.channel_id] = counts.get(m.channel_id, 0) + 1
-        start, dur = _stats(s.messages)
-        records.append(FileRecord(path.name, start, dur, len(s.messages)))
-        _merge(topics, _topics_from_channels(s.channels, s.schemas, counts))
+    pending: list[tuple[Path, FileScan]] = []
+    for path, scan in zip(files, scans, strict=True):
+        if not scan.intact:
+            scan = scan_file(path, keep_messages=True)
+            pending.append((path, scan))
+        start = scan.start_ns
+        records.append(FileRecord(path.name, start, scan.end_ns - start, scan.message_count))
+        _merge(topics, _topics(scan))
         reports.append(
             FileRecovery(
                 path.name,
-                False,
-                len(s.messages),
-                s.chunks,
-                s.total_bytes - s.good_bytes,
-                s.stop_reason,
+                scan.intact,
+                scan.message_count,
+                scan.chunks - len(scan.bad_chunks),
+                scan.dropped_bytes,
+                scan.bad_chunks,
+                scan.problems,
             )
         )
-        pending.append((path, s))
     meta = BagMetadata(topics=list(topics.values()), files=records)
-    for path, s in pending:
-        _rewrite(path, s, meta, keep_original)
-    write_metadata(bag_dir, meta)
-    return RecoveryReport(bag_dir, reports, meta)
+    for path, scan in pending:
+        _rewrite(path, scan, meta, keep_original)
+    meta_file = None if loose else write_metadata(bag_dir, meta)
+    return RecoveryReport(bag_dir, reports, meta, meta_file)

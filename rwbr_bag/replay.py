@@ -27,7 +27,8 @@ from typing import Any
 
 from msg_defs import CLOCK
 from msg_defs.qos import to_rclpy
-from rwbr_bag.reader import BagMessage, ChannelInfo, channels, iter_messages
+from rwbr_bag.integrity import require_intact
+from rwbr_bag.reader import BagMessage, ChannelInfo, bag_files, channels, iter_messages
 from rwbr_bag.topics import match_names
 
 BUSY_WAIT_S = 0.0003  # time.sleep overshoots ~0.1 ms here; spin only the last bit
@@ -159,7 +160,12 @@ def selected_topics(chans: dict[str, ChannelInfo], opts: ReplayOptions) -> list[
 
 
 def run_replay(opts: ReplayOptions) -> ReplayStats:
-    """Replay until the end (or forever with ``loop``) or SIGINT/SIGTERM."""
+    """Replay until the end (or forever with ``loop``) or SIGINT/SIGTERM.
+
+    The whole bag is checked first (every chunk's CRC): a damaged or unfinished bag raises
+    :class:`~rwbr_bag.errors.BagError` before anything is published.
+    """
+    require_intact(bag_files(opts.bag))
     import rclpy
     from rclpy.duration import Duration
     from rclpy.executors import SingleThreadedExecutor

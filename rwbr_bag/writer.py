@@ -4,6 +4,9 @@ A bag is a directory holding ``<dir-name>_<i>.mcap`` files and ``metadata.yaml``
 MCAP storage writes it: profile ``ros2``, one ``ros2msg`` schema per type with its dependencies
 expanded, ``cdr`` channels with ``offered_qos_profiles`` and ``topic_type_hash`` metadata, zstd
 chunk compression, a ``rosbag2`` metadata record (``serialized_metadata``) before the summary.
+Every chunk carries the CRC-32 of its uncompressed records, the DataEnd record the CRC-32 of the
+data section and the footer that of the summary, so that :mod:`rwbr_bag.integrity` can tell
+damaged bytes anywhere in the file.
 
 Crash safety: chunks are small (``chunk_size``) and the open chunk is also closed and flushed to
 the OS every ``flush_period_s``, so a hard kill loses at most the last chunk or period; the
@@ -26,6 +29,26 @@ PROFILE = "ros2"
 LIBRARY = "rwbr_bag (mcap python writer)"
 DEFAULT_CHUNK_SIZE = 256 * 1024
 DEFAULT_FLUSH_PERIOD_S = 1.0
+
+
+COMPRESSION = {
+    "zstd": CompressionType.ZSTD,
+    "lz4": CompressionType.LZ4,
+    "none": CompressionType.NONE,
+}
+
+
+def mcap_writer(
+    stream: IO[bytes], chunk_size: int = DEFAULT_CHUNK_SIZE, compression: str = "zstd"
+) -> Writer:
+    """An mcap Writer with chunk, data-section and summary CRCs (the bag files' settings)."""
+    return Writer(
+        stream,
+        chunk_size=chunk_size,
+        compression=COMPRESSION[compression],
+        enable_crcs=True,
+        enable_data_crcs=True,
+    )
 
 
 def mcap_file_name(bag_dir: Path, index: int) -> str:
@@ -78,11 +101,9 @@ class BagWriter:
         self.max_file_duration_ns = int(max_file_duration_s * 1e9)
         self.chunk_size = int(chunk_size)
         self.flush_period_s = float(flush_period_s)
-        self.compression = {
-            "zstd": CompressionType.ZSTD,
-            "lz4": CompressionType.LZ4,
-            "none": CompressionType.NONE,
-        }[compression]
+        if compression not in COMPRESSION:
+            raise ValueError(f"compression must be one of {sorted(COMPRESSION)}: {compression!r}")
+        self.compression = compression
         self._topics: dict[str, TopicRecord] = {}
         self._files: list[FileRecord] = []
         self._custom_data = custom_data
@@ -208,7 +229,7 @@ class BagWriter:
         rel = mcap_file_name(self.bag_dir, len(self._files))
         path = self.bag_dir / rel
         stream = open(path, "wb")  # noqa: SIM115 - closed in _close_current
-        writer = Writer(stream, chunk_size=self.chunk_size, compression=self.compression)
+        writer = mcap_writer(stream, self.chunk_size, self.compression)
         writer.start(profile=PROFILE, library=LIBRARY)
         self._file = _OpenFile(path, stream, writer, opened_mono=time.monotonic())
         for topic in self._topics:

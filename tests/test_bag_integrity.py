@@ -147,7 +147,7 @@ def test_info_checks_summary_and_data_section_crcs(tmp_path: Path) -> None:
     bag = _record(tmp_path / "data")
     path = _mcap(bag)
     chunks = _chunks(path)
-    (index_offset,) = chunks[3].message_index_offsets.values()
+    index_offset = next(iter(chunks[3].message_index_offsets.values()))
     _flip(path, index_offset + 9 + 2 + 4 + 3, n=1)  # inside the first (time, offset) entry
     (f,) = bag_info(bag).files
     assert not f.complete and not f.bad_chunks
