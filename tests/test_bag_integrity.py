@@ -25,6 +25,7 @@ from rosbags.highlevel import AnyReader
 from msg_defs import CONTROL_TELEMETRY, IMU
 from msg_defs.fields import CONTROL_FIELDS
 from rwbr_bag.info import bag_info
+from rwbr_bag.recover import recover_bag
 from rwbr_tools.cli import main
 
 REPO = Path(__file__).resolve().parents[1]
@@ -384,3 +385,31 @@ def test_replay_refuses_a_damaged_bag_before_publishing(tmp_path: Path) -> None:
 
     res = _rwbr("bag", "info", str(_garbage(tmp_path)))
     _assert_one_line_error(res.returncode, res.stderr, "not an MCAP file")
+
+
+def test_random_damage_never_breaks_recover(tmp_path: Path) -> None:
+    """Bytes flipped anywhere past the magic (chunks, indexes, header, summary, footer), with or
+    without a cut: recover always ends with a bag rosbags reads, holding only original messages,
+    and with metadata that matches them."""
+    original = _record(tmp_path / "orig")
+    data = _mcap(original).read_bytes()
+    msgs = _messages(_mcap(original))
+    rng = random.Random(2026)
+    for k in range(40):
+        bad = bytearray(data)
+        for _ in range(rng.randint(1, 4)):
+            p = rng.randrange(8, len(bad))
+            bad[p] ^= rng.randrange(1, 256)
+        if k % 3 == 0:
+            bad = bad[: rng.randrange(len(data) // 2, len(data))]
+        bag = tmp_path / f"fuzz{k}"
+        bag.mkdir()
+        (bag / f"fuzz{k}_0.mcap").write_bytes(bytes(bad))
+        info = bag_info(bag)
+        report = recover_bag(bag)
+        kept = _messages(bag)
+        assert set(kept) <= set(msgs), k
+        assert len(kept) == report.messages_kept == info.message_count, k
+        if kept:
+            _assert_metadata_matches(bag, kept)
+        assert bag_info(bag).complete, k

@@ -185,8 +185,9 @@ def test_sigkill_then_recover_keeps_a_prefix(tmp_path: Path) -> None:
         assert pub.wait(timeout=60) == 0, pub.output()
         assert not (bag / "metadata.yaml").exists()
 
-        info = _rwbr(ros.env, "bag", "info", str(bag))
-        assert info.returncode == 0 and "WARNING" in info.stdout, info.stdout + info.stderr
+        info = _rwbr(ros.env, "bag", "info", str(bag))  # exit 1: readable but incomplete
+        assert info.returncode == 1 and "WARNING" in info.stdout, info.stdout + info.stderr
+        assert "incomplete: no footer" in info.stdout, info.stdout
 
         res = _rwbr(ros.env, "bag", "recover", str(bag))
         assert res.returncode == 0, res.stderr
