@@ -176,6 +176,15 @@ def _chunk_end(data: bytes, pos: int, limit: int) -> int | None:
     return stop
 
 
+def _lengths_agree(data: bytes, pos: int, end: int) -> bool:
+    """False for a Message Index whose record length disagrees with its entries' length (a
+    damaged length would otherwise make the walk jump over good chunks)."""
+    if data[pos] != Opcode.MESSAGE_INDEX:
+        return True
+    length = end - pos - RECORD_HEADER
+    return length >= 6 and length == 6 + struct.unpack_from("<I", data, pos + 11)[0]
+
+
 def read_mcap_bytes(path: Path) -> bytes:
     """The bytes of ``path``; :class:`BagError` unless it starts like an MCAP file."""
     try:
@@ -385,7 +394,7 @@ class _Scan:
                 last_bad = self.chunk(pos, stop)
                 pos = stop
                 continue
-            if opcode not in _OPCODES or end > self.limit:
+            if opcode not in _OPCODES or end > self.limit or not _lengths_agree(data, pos, end):
                 last_bad = None
                 nxt = self.skip(pos, f"unreadable record (opcode {opcode:#04x})")
                 if nxt is None:
@@ -473,12 +482,15 @@ def scan_file(path: str | Path, keep_messages: bool = False) -> FileScan:
     return _Scan(path, read_mcap_bytes(path), keep_messages).run()
 
 
-def damage_error(path: str | Path, scan: FileScan | None = None) -> BagError:
-    """A one-line :class:`BagError` listing (the first few of) the damage found in ``path``."""
+def damage_error(
+    path: str | Path, scan: FileScan | None = None, cause: BaseException | None = None
+) -> BagError:
+    """A one-line :class:`BagError` listing (the first few of) the damage found in ``path``;
+    ``cause`` is the library error that made a reader give up, named if the scan finds nothing."""
     scan = scan or scan_file(path)
     items = scan.damage()
     more = f" and {len(items) - 3} more" if len(items) > 3 else ""
-    what = "; ".join(items[:3]) or "cannot be read"
+    what = "; ".join(items[:3]) or "cannot be read" + (f": {describe(cause)}" if cause else "")
     return BagError(f"{scan.path}: {what}{more}; {RECOVER_HINT}")
 
 

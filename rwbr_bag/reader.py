@@ -98,7 +98,7 @@ def open_mcap(path: Path) -> Iterator[tuple[IO[bytes], McapReader, Summary]]:
         except READ_ERRORS as exc:
             if isinstance(exc, BagError):
                 raise
-            raise damage_error(path) from exc
+            raise damage_error(path, cause=exc) from exc
 
 
 def channels(bag: str | Path) -> dict[str, ChannelInfo]:

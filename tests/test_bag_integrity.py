@@ -413,3 +413,21 @@ def test_random_damage_never_breaks_recover(tmp_path: Path) -> None:
         if kept:
             _assert_metadata_matches(bag, kept)
         assert bag_info(bag).complete, k
+
+
+def test_a_damaged_message_index_length_loses_no_chunk(tmp_path: Path) -> None:
+    """Killed file (no summary to fall back on): a message index whose length field points far
+    ahead is not followed; the scan resyncs at the next chunk and every message is kept."""
+    bag = _record(tmp_path / "b")
+    path = _mcap(bag)
+    chunks = _chunks(path)
+    msgs = _messages(path)
+    offset = next(iter(chunks[3].message_index_offsets.values()))
+    data = bytearray(path.read_bytes())
+    data[offset + 1 : offset + 9] = struct.pack("<Q", chunks[8].chunk_start_offset - offset)
+    path.write_bytes(bytes(data))
+    _kill(bag, chunks)
+    (f,) = bag_info(bag).files
+    assert not f.bad_chunks and any("unreadable record" in p for p in f.problems), f.problems
+    assert main(["bag", "recover", str(bag)]) == 0
+    assert _messages(bag) == [m for m in msgs if m not in _in(msgs, chunks[-1])]
