@@ -1,7 +1,8 @@
 """Test publisher: known messages on the msg_defs topics with known counts and stamps.
 
 Run as a script (``python tests/support/fixtures_publisher.py --help``). Publishes every
-msg_defs topic except /diagnostics (the recorder publishes its own there) at ``rate_scale`` times its nominal
+msg_defs topic except /diagnostics (the recorder publishes its own there) at ``rate_scale``
+times its nominal
 rate (/clock at 100 Hz) for ``duration`` seconds, after every publisher has matched a
 subscription. Message ``i`` of a topic has stamp ``BASE_NS + i * period`` and values derived from
 ``i`` (see :func:`make_message`), so a reader can check every message by content. On exit it waits
