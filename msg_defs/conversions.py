@@ -136,17 +136,13 @@ def effort_from_msg(msg: JointState, max_abs_tau: float = math.inf) -> EffortCom
 
 @dataclass(frozen=True)
 class GainCorrection:
-    """kappa = [d_alpha1, d_beta1] issued at ``stamp_ns``, valid for ``horizon_s`` seconds."""
+    """kappa = [d_alpha1, d_beta1] issued at ``stamp_ns``, valid for ``horizon_s`` seconds (the
+    rule that decides when it applies: rwbr_control.kappa_hold)."""
 
     stamp_ns: int
     d_alpha1: float
     d_beta1: float
     horizon_s: float
-
-    def expired(self, now_ns: int) -> bool:
-        """True once ``now_ns`` is past the validity horizon (or before the stamp by > horizon)."""
-        age = (now_ns - self.stamp_ns) * 1e-9
-        return age > self.horizon_s or age < -self.horizon_s
 
 
 def kappa_msg(stamp_ns: int, d_alpha1: float, d_beta1: float, horizon_s: float) -> Vector3Stamped:

@@ -11,13 +11,16 @@ kappa is stamped with the stamp of the telemetry it was computed from).
 from __future__ import annotations
 
 import argparse
-import math
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 from msg_defs import CONTROL_TELEMETRY, GAIN_CORRECTION
 from rwbr_bag.reader import Decoder, iter_messages
+from rwbr_learner.base import ControlSample
+from rwbr_learner.factory import learner_from_settings
+from rwbr_learner.learner_params import LEARNER_SCHEMA
+from rwbr_learner.tick_grid import DUPLICATE, OUT_OF_ORDER, LearnerClock
 
 
 @dataclass
@@ -68,8 +71,6 @@ def _flatten(d: dict[str, Any], prefix: str = "") -> dict[str, Any]:
 
 def learner_config(params_file: Path | None, overrides: dict[str, Any]) -> dict[str, Any]:
     """The radp_learner configuration: defaults, then the node's YAML file, then overrides."""
-    from rwbr_learner.learner_params import LEARNER_SCHEMA
-
     values: dict[str, Any] = {}
     if params_file is not None:
         import yaml
@@ -89,17 +90,13 @@ def run_offline(
     tolerance: float = 1e-6,
 ) -> OfflineResult:
     """Replay the bag's telemetry through a fresh learner core; compare with recorded kappa."""
-    from rwbr_learner.base import ControlSample
-    from rwbr_learner.factory import learner_from_settings
 
     cfg = learner_config(params_file, overrides or {})
     learner = learner_from_settings(cfg)
-    period = 1.0 / cfg["learner_hz"]
+    clock = LearnerClock(1.0 / cfg["learner_hz"])
     bounds = cfg["bounds"]
     dec = Decoder(bag)
     res = OfflineResult(tolerance=tolerance)
-    last_t = -math.inf
-    next_t: float | None = None
     for m in iter_messages(bag, [CONTROL_TELEMETRY.name, GAIN_CORRECTION.name]):
         msg = dec.decode(m)
         stamp = int(msg.header.stamp.sec) * 1_000_000_000 + int(msg.header.stamp.nanosec)
@@ -108,27 +105,14 @@ def run_offline(
             continue
         v = {str(n): float(x) for n, x in zip(msg.name, msg.position, strict=False)}
         try:
-            sample = ControlSample(
-                v["t"], v["x1"], v["x2"], v["s"], v["zeta1"], v["zeta2"], v["u_tsmc"],
-                v["u_adp"], v["u"], v["d_alpha1"], v["d_beta1"], v["kappa_valid"] > 0.5,
-            )  # fmt: skip
+            sample = ControlSample.from_values(v)
         except KeyError:
             continue
-        if sample.t == last_t:
-            continue  # re-sent sample
-        if sample.t < last_t:
-            if sample.t > last_t - 1.0:
-                continue  # out of order
-            next_t = None  # the controller restarted
+        if clock.admit(sample.t) in (DUPLICATE, OUT_OF_ORDER):
+            continue  # re-sent or out of order: the node ignores it too
         learner.observe(sample)
         res.samples += 1
-        last_t = sample.t
-        if next_t is None:
-            next_t = math.ceil(sample.t / period - 1e-6) * period
-        if sample.t >= next_t - 1e-6:
-            next_t += period
-            if sample.t - next_t > period:
-                next_t = math.ceil(sample.t / period + 1e-6) * period
+        if clock.due(sample.t):
             out = learner.tick(sample.t)
             kappa = (float(out.kappa[0]), float(out.kappa[1]))
             if bounds.contains(kappa):

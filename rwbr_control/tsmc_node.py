@@ -32,7 +32,6 @@ from sensor_msgs.msg import Imu, JointState
 
 from msg_defs import CONTROL_TELEMETRY, GAIN_CORRECTION, IMU, WHEEL_EFFORT_CMD
 from msg_defs.conversions import (
-    GainCorrection,
     RejectedMessage,
     RollSample,
     effort_cmd_msg,
@@ -47,6 +46,8 @@ from rwbr_common.loop_stats import LoopStats
 from rwbr_common.ros_node import create_diagnostics, monotonic, run_node
 from rwbr_common.ros_params import BoundParams
 from rwbr_control.controller_params import CONTROLLER_SCHEMA
+from rwbr_control.cost import CostAccumulator
+from rwbr_control.kappa_hold import PLAIN_TSMC, KappaHold
 from rwbr_control.modes import mode_index, uses_learner
 from rwbr_control.tsmc import Tsmc
 
@@ -68,13 +69,11 @@ class ControllerNode(Node):
         self.next_ns: int | None = None
         self.t0_ns: int | None = None
         self.latest: RollSample | None = None
-        self.kappa: GainCorrection | None = None
-        self._kappa_expired_counted = False
+        self.hold = KappaHold(self.ctrl.bounds)
         self.last_tick_stamp = -1
         self._last_out: tuple[JointState, JointState] | None = None
         self.counts: Counter[str] = Counter()
-        self.v_c = 0.0
-        self.v_eff = 0.0
+        self.cost = CostAccumulator(cfg["q_diag"], cfg["r"])
         self.ticks = 0
         self.valid_ticks = 0
         self.stats = LoopStats(self.period_s)
@@ -100,6 +99,9 @@ class ControllerNode(Node):
             clamped = self.ctrl.kappa_clamped
             self.ctrl = Tsmc(cfg["gains"], cfg["nominal"], cfg["bounds"])
             self.ctrl.kappa_clamped = clamped
+            self.hold.bounds = self.ctrl.bounds
+        if changed & {"q_diag", "r"}:
+            self.cost.q_diag, self.cost.r = cfg["q_diag"], cfg["r"]
         if "mode" in changed:
             self.get_logger().info(f"mode -> {cfg['mode']}")
 
@@ -116,12 +118,11 @@ class ControllerNode(Node):
         except RejectedMessage as exc:
             self._reject("kappa", exc.reason)
             return
-        if self.kappa is not None and k.stamp_ns < self.kappa.stamp_ns:
-            self._reject("kappa", "out_of_order")
+        reason = self.hold.offer(k.stamp_ns, (k.d_alpha1, k.d_beta1), k.horizon_s)
+        if reason is not None:
+            self._reject("kappa", reason)
             return
         self.counts["kappa_received"] += 1
-        self.kappa = k
-        self._kappa_expired_counted = False
 
     def _on_imu(self, msg: Imu) -> None:
         rx = monotonic()
@@ -148,21 +149,14 @@ class ControllerNode(Node):
             self._step(sample, rx)
 
     def kappa_at(self, stamp_ns: int) -> tuple[tuple[float, float], bool]:
-        """The correction to apply for a sample stamped ``stamp_ns`` and whether it is valid."""
-        k = self.kappa
-        if not uses_learner(self.params.config["mode"]) or k is None:
-            return (0.0, 0.0), False
-        if k.expired(stamp_ns):
-            if not self._kappa_expired_counted:
-                self._kappa_expired_counted = True
-                self._reject("kappa", "expired")
-            return (0.0, 0.0), False
-        kappa = (k.d_alpha1, k.d_beta1)
-        if not self.ctrl.bounds.contains(kappa):  # K changed since it arrived
-            self._reject("kappa", "out_of_range")
-            self.kappa = None
-            return (0.0, 0.0), False
-        return kappa, True
+        """The correction to apply for a sample stamped ``stamp_ns`` and whether it is valid
+        (rules of rwbr_control.kappa_hold; mode ``tsmc`` never applies one)."""
+        if not uses_learner(self.params.config["mode"]):
+            return PLAIN_TSMC, False
+        kappa, valid, event = self.hold.at(stamp_ns)
+        if event is not None:
+            self._reject("kappa", event)
+        return kappa, valid
 
     # --- control step -------------------------------------------------------------------------
 
@@ -176,10 +170,8 @@ class ControllerNode(Node):
         cfg = self.params.config
         kappa, valid = self.kappa_at(stamp)
         out = self.ctrl.compute(sample.phi, sample.phi_dot, kappa)
-        q1, q2 = cfg["q_diag"]
-        eff = cfg["r"] * out.u * out.u * self.period_s
-        self.v_c += (q1 * out.x1 * out.x1 + q2 * out.x2 * out.x2) * self.period_s + eff
-        self.v_eff += eff
+        self.cost.add_state_sample(out.x1, out.x2, self.period_s)
+        self.cost.add_effort(out.u, self.period_s)
         self.ticks += 1
         self.valid_ticks += valid
         rej_k = self.counts["kappa_rejected"]
@@ -197,11 +189,11 @@ class ControllerNode(Node):
             "d_alpha1": out.kappa[0],
             "d_beta1": out.kappa[1],
             "kappa_valid": float(valid),
-            "V_c": self.v_c,
+            "V_c": self.cost.total,
             "rejected_kappa": float(rej_k),
             "rejected_state": float(self.counts["state_rejected"]),
             "mode": float(mode_index(cfg["mode"])),
-            "V_c_effort": self.v_eff,
+            "V_c_effort": self.cost.effort,
         }
         cmd = effort_cmd_msg(stamp, out.tau)
         tel = named_vector_msg(stamp, CONTROL_FIELDS, values)
@@ -231,7 +223,7 @@ class ControllerNode(Node):
         values: dict[str, object] = {
             "mode": self.params.config["mode"],
             "ticks": self.ticks,
-            "V_c": self.v_c,
+            "V_c": self.cost.total,
             "kappa_valid_fraction": self.valid_ticks / self.ticks if self.ticks else math.nan,
             "kappa_clamped": self.ctrl.kappa_clamped,
             "sim_time": self.sim_time,

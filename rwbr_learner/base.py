@@ -9,10 +9,27 @@ batch experiment (``rwbr_tools.episode``) and the ROS nodes (``rwbr_learner.lear
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Protocol
 
 from rwbr_control.tsmc import ControlOutput
+
+#: Telemetry fields a learner needs (a subset of msg_defs.fields.CONTROL_FIELDS).
+SAMPLE_FIELDS: tuple[str, ...] = (
+    "t",
+    "x1",
+    "x2",
+    "s",
+    "zeta1",
+    "zeta2",
+    "u_tsmc",
+    "u_adp",
+    "u",
+    "d_alpha1",
+    "d_beta1",
+    "kappa_valid",
+)
 
 
 @dataclass(frozen=True)
@@ -48,6 +65,25 @@ class ControlSample:
             out.kappa[0],
             out.kappa[1],
             kappa_valid,
+        )
+
+    @classmethod
+    def from_values(cls, v: Mapping[str, float]) -> ControlSample:
+        """The sample of one telemetry record (a mapping holding every SAMPLE_FIELDS key);
+        KeyError if one is missing."""
+        return cls(
+            v["t"],
+            v["x1"],
+            v["x2"],
+            v["s"],
+            v["zeta1"],
+            v["zeta2"],
+            v["u_tsmc"],
+            v["u_adp"],
+            v["u"],
+            v["d_alpha1"],
+            v["d_beta1"],
+            v["kappa_valid"] > 0.5,
         )
 
     def is_finite(self) -> bool:

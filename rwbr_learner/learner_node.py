@@ -17,7 +17,6 @@ changing ``reset_learner`` to any new value resets its weights.
 from __future__ import annotations
 
 import json
-import math
 import sys
 from collections import Counter
 from collections.abc import Sequence
@@ -42,48 +41,12 @@ from msg_defs.qos import to_rclpy
 from rwbr_common.loop_stats import LoopStats
 from rwbr_common.ros_node import create_diagnostics, monotonic, run_node
 from rwbr_common.ros_params import BoundParams
-from rwbr_learner.base import ControlSample, Learner
+from rwbr_learner.base import SAMPLE_FIELDS, ControlSample
 from rwbr_learner.factory import learner_from_settings
 from rwbr_learner.learner_params import LEARNER_SCHEMA
+from rwbr_learner.tick_grid import DUPLICATE, OUT_OF_ORDER, RESTART, LearnerClock
 
 FROZEN = ("learner_hz", "trigger", "executor", "diagnostics_hz")
-SAMPLE_FIELDS = (
-    "t",
-    "x1",
-    "x2",
-    "s",
-    "zeta1",
-    "zeta2",
-    "u_tsmc",
-    "u_adp",
-    "u",
-    "d_alpha1",
-    "d_beta1",
-    "kappa_valid",
-)
-
-
-def sample_from_values(v: dict[str, float]) -> ControlSample:
-    """The ControlSample of one telemetry record (fields of CONTROL_FIELDS)."""
-    return ControlSample(
-        v["t"],
-        v["x1"],
-        v["x2"],
-        v["s"],
-        v["zeta1"],
-        v["zeta2"],
-        v["u_tsmc"],
-        v["u_adp"],
-        v["u"],
-        v["d_alpha1"],
-        v["d_beta1"],
-        v["kappa_valid"] > 0.5,
-    )
-
-
-def build_learner(cfg: dict[str, Any]) -> Learner:
-    """The learner core for a node configuration (see rwbr_common.ros_params.LEARNER_SCHEMA)."""
-    return learner_from_settings(cfg)
 
 
 class LearnerNode(Node):
@@ -93,12 +56,11 @@ class LearnerNode(Node):
         super().__init__(node_name, **kwargs)
         self.params = BoundParams(self, LEARNER_SCHEMA, self._on_params, frozen=FROZEN)
         cfg = self.params.config
-        self.learner = build_learner(cfg)
+        self.learner = learner_from_settings(cfg)
         self.period = 1.0 / cfg["learner_hz"]
         self.counts: Counter[str] = Counter()
         self.stats = LoopStats(self.period)
-        self.next_t: float | None = None
-        self.last_t = -math.inf
+        self.clock = LearnerClock(self.period)
         self.last_stamp = 0
         self.new_samples = 0
         self.iteration = 0
@@ -129,7 +91,7 @@ class LearnerNode(Node):
             if k.split(".")[0] in ("learner", "gains", "bounds", "nominal")
         }
         if changed & rebuild:
-            self.learner = build_learner(cfg)
+            self.learner = learner_from_settings(cfg)
             self.counts["rebuilt"] += 1
             self.get_logger().info(f"learner rebuilt: mode {cfg['mode']}")
         elif "reset_learner" in changed:
@@ -173,38 +135,31 @@ class LearnerNode(Node):
             self.counts["telemetry_rejected"] += 1
             self.counts[f"telemetry_rejected_{exc.reason}"] += 1
             return
-        sample = sample_from_values(values)
+        sample = ControlSample.from_values(values)
         stamp = time_to_ns(msg.header.stamp)
-        if sample.t == self.last_t:  # re-sent by a lockstep wait: re-send our answer
+        verdict = self.clock.admit(sample.t)
+        if verdict == DUPLICATE:  # re-sent by a lockstep wait: re-send our answer
             self.counts["telemetry_duplicate"] += 1
             k = self._last_kappa
             if k is not None and time_to_ns(k.header.stamp) == stamp:
                 self.pub_kappa.publish(k)
             return
-        if sample.t < self.last_t:
-            if sample.t > self.last_t - 1.0:
-                self.counts["telemetry_rejected"] += 1
-                self.counts["telemetry_rejected_out_of_order"] += 1
-                return
-            self.counts["controller_restarts"] += 1  # its time restarted: restart the grid
-            self.next_t = None
+        if verdict == OUT_OF_ORDER:
+            self.counts["telemetry_rejected"] += 1
+            self.counts["telemetry_rejected_out_of_order"] += 1
+            return
+        if verdict == RESTART:
+            self.counts["controller_restarts"] += 1  # its time restarted: the grid restarts
         if not self.learner.observe(sample):
             self.counts["samples_rejected"] += 1
-        self.last_t, self.last_stamp = sample.t, stamp
+        self.last_stamp = stamp
         self.new_samples += 1
-        if self.params.config["trigger"] != "samples":
-            return
-        if self.next_t is None:
-            self.next_t = math.ceil(sample.t / self.period - 1e-6) * self.period
-        if sample.t >= self.next_t - 1e-6:
-            self.next_t += self.period
-            if sample.t - self.next_t > self.period:
-                self.next_t = math.ceil(sample.t / self.period + 1e-6) * self.period
+        if self.params.config["trigger"] == "samples" and self.clock.due(sample.t):
             self.tick(sample.t, stamp)
 
     def _on_timer(self) -> None:
         if self.new_samples:
-            self.tick(self.last_t, self.get_clock().now().nanoseconds)
+            self.tick(self.clock.last_t, self.get_clock().now().nanoseconds)
 
     def tick(self, t: float, stamp_ns: int) -> None:
         """One learner step at time ``t``; publish kappa stamped ``stamp_ns`` if it is valid."""
@@ -237,7 +192,7 @@ class LearnerNode(Node):
         values: dict[str, object] = {
             "mode": self.params.config["mode"],
             "iteration": self.iteration,
-            "t": self.last_t,
+            "t": self.clock.last_t,
         }
         values.update(self.stats.summary())
         values.update(sorted(self.counts.items()))

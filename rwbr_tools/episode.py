@@ -19,11 +19,14 @@ from dataclasses import asdict, dataclass, field
 import numpy as np
 
 from rwbr_common.model import NOMINAL_PARAMS, TRUE_PARAMS, RwbrParams
+from rwbr_control.cost import CostAccumulator
+from rwbr_control.kappa_hold import KappaHold
 from rwbr_control.modes import MODES
 from rwbr_control.tsmc import KappaBounds, Tsmc, TsmcGains
-from rwbr_learner.base import ControlSample, Learner
+from rwbr_learner.base import ControlSample
 from rwbr_learner.config import LearnerConfig
 from rwbr_learner.factory import make_learner
+from rwbr_learner.tick_grid import LearnerClock
 from rwbr_sim.disturbance import Disturbance
 from rwbr_sim.plant import ActuatorLimits, PlantState, RwbrPlant
 
@@ -131,20 +134,6 @@ class EpisodeResult:
         }
 
 
-def build_learner(cfg: EpisodeConfig) -> Learner:
-    """The learner core for ``cfg.controller`` (plain TSMC gets the null learner)."""
-    return make_learner(
-        cfg.controller,
-        cfg.learner,
-        gains=cfg.gains,
-        bounds=cfg.bounds,
-        q_diag=cfg.q_diag,
-        r=cfg.r,
-        learner_dt=1.0 / cfg.learner_hz,
-        nominal=cfg.nominal_params,
-    )
-
-
 def run_episode(
     cfg: EpisodeConfig, progress: Callable[[float], None] | None = None
 ) -> EpisodeResult:
@@ -160,14 +149,21 @@ def run_episode(
         cfg.q_diag,
     )
     ctrl = Tsmc(cfg.gains, cfg.nominal_params, cfg.bounds)
-    learner = build_learner(cfg)
+    learner = make_learner(
+        cfg.controller,
+        cfg.learner,
+        gains=cfg.gains,
+        bounds=cfg.bounds,
+        q_diag=cfg.q_diag,
+        r=cfg.r,
+        learner_dt=1.0 / cfg.learner_hz,
+        nominal=cfg.nominal_params,
+    )
     dt = 1.0 / cfg.control_hz
-    every = round(cfg.control_hz / cfg.learner_hz)
     n = round(cfg.duration * cfg.control_hz)
-    horizon = cfg.kappa_horizon
-    kappa: tuple[float, float] | None = None
-    kappa_t = -math.inf
-    r = cfg.r
+    hold = KappaHold(cfg.bounds)
+    clock = LearnerClock(1.0 / cfg.learner_hz)
+    cost = CostAccumulator(cfg.q_diag, cfg.r)
     names = (
         "t",
         "phi",
@@ -186,22 +182,21 @@ def run_episode(
     )
     rows = np.full((n, len(names)), np.nan)
     lrows: list[dict[str, float]] = []
-    v_state = v_eff = 0.0
     applied = 0
     fell_at = None
     peak_phi = 0.0
     step_progress = max(1, n // 50)
     for k in range(n):
         t = k * dt
+        t_ns = round(t * 1e9)
         st = plant.state
-        valid = kappa is not None and (t - kappa_t) <= horizon + 1e-9
-        use = kappa if (valid and kappa is not None) else (0.0, 0.0)
+        use, valid, _ = hold.at(t_ns)
         if cfg.const_kappa is not None:
             use, valid = cfg.const_kappa, True
         out = ctrl.compute(st.phi, st.phi_dot, use)
         res = plant.step(out.tau, dt)
-        v_state += res.x_cost
-        v_eff += r * out.u * out.u * dt
+        cost.add_state_integral(res.x_cost)
+        cost.add_effort(out.u, dt)
         applied += valid
         peak_phi = max(peak_phi, abs(st.phi))
         rows[k] = (
@@ -217,13 +212,14 @@ def run_episode(
             out.tau,
             out.kappa[0],
             out.kappa[1],
-            v_state + v_eff,
+            cost.total,
             st.theta_dot,
         )
+        clock.admit(t)
         learner.observe(ControlSample.from_output(t, out, valid))
-        if k % every == 0:
+        if clock.due(t):
             lo = learner.tick(t)
-            kappa, kappa_t = lo.kappa, t
+            hold.offer(t_ns, lo.kappa, cfg.kappa_horizon)  # applies from the next period on
             lrows.append({"t": t, **lo.telemetry, "d_alpha1": lo.kappa[0], "d_beta1": lo.kappa[1]})
         if res.fell and fell_at is None:
             fell_at = res.t
@@ -238,9 +234,9 @@ def run_episode(
     lseries = {key: np.array([row.get(key, np.nan) for row in lrows]) for key in keys}
     return EpisodeResult(
         cfg,
-        v_state + v_eff,
-        v_state,
-        v_eff,
+        cost.total,
+        cost.state,
+        cost.effort,
         plant.fell,
         fell_at,
         plant.peak_tau,

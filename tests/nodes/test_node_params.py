@@ -64,7 +64,7 @@ def test_kappa_nan_out_of_k_and_stale_never_applied(context):
         node._on_kappa(kappa_msg(10_000_000, math.nan, 0.1, 0.1))
         node._on_kappa(kappa_msg(10_000_000, 0.9, 0.1, 0.1))  # outside K = [-0.8, 0.8]^2
         node._on_kappa(kappa_msg(10_000_000, 0.2, 0.1, -1.0))  # bad horizon
-        assert node.kappa is None
+        assert node.hold.current is None
         assert node.counts["kappa_rejected_non_finite"] == 1
         assert node.counts["kappa_rejected_out_of_range"] == 1
         assert node.counts["kappa_rejected_malformed"] == 1
