@@ -77,6 +77,12 @@ class EpisodeConfig:
             )
         if not (math.isfinite(self.phi0) and abs(self.phi0) < self.fall_angle):
             raise ValueError(f"phi0 must be finite and inside the fall angle, got {self.phi0!r}")
+        if isinstance(self.seed, bool) or not isinstance(self.seed, int) or self.seed < 0:
+            raise ValueError(f"seed must be an integer >= 0, got {self.seed!r}")
+        if not (math.isfinite(self.noise_std) and self.noise_std >= 0):
+            raise ValueError(f"noise_std must be finite and >= 0, got {self.noise_std!r}")
+        if len(self.q_diag) != 2 or not all(math.isfinite(q) and q >= 0 for q in self.q_diag):
+            raise ValueError(f"q_diag must be two finite values >= 0, got {self.q_diag!r}")
         if self.const_kappa is not None and not self.bounds.contains(self.const_kappa):
             raise ValueError(f"const_kappa {self.const_kappa} is outside K")
 
