@@ -50,12 +50,10 @@ from msg_defs.qos import to_rclpy
 from rwbr_common.loop_stats import LoopStats
 from rwbr_common.ros_node import create_diagnostics, monotonic, run_node, steady_clock
 from rwbr_common.ros_params import BoundParams
+from rwbr_sim.pacing import Lockstep, Pacer, deadline_loop
 from rwbr_sim.plant import PlantState, RwbrPlant
 from rwbr_sim.sim_params import SIM_SCHEMA
 
-CATCH_UP_S = 0.2  # wall s of lag that sim time catches up on; beyond, the lag is dropped
-SPIN_S = 0.0001  # s of busy wait before a deadline of the real-time loop thread
-RESEND_S = 0.02
 #: Settings that define the time base; they are read at start only.
 FROZEN = (
     "rate_hz",
@@ -102,17 +100,21 @@ class SimNode(Node):
         self.cmd_stamp = -1
         self.cmd_rx: float | None = None  # receipt time in the sim's time base (s)
         self.kappa_stamp = -1
-        self.learner_present = self.learn_ns > 0
+        self.lockstep = Lockstep(
+            self.ctrl_ns,
+            self.learn_ns,
+            cfg["lockstep_timeout"],
+            cfg["kappa_wait_timeout"],
+            cfg["start_timeout"],
+        )
         self.counts: Counter[str] = Counter()
         self.fell_at: float | None = None
         self.finished = False
         self._audience = False
         self.stats = LoopStats(self.dt if not self.sim_time else self.dt / max(cfg["speed"], 1e-9))
         self._sent: dict[int, float] = {}  # state stamp -> wall time it was published
-        self._block_t: int | None = None
-        self._block_since = 0.0
-        self._last_resend = 0.0
         self._wall0 = monotonic()
+        self.pacer = Pacer(cfg["speed"], self._wall0)
         self._stamp_ns = 0
 
         qos = to_rclpy(IMU.qos)
@@ -146,6 +148,7 @@ class SimNode(Node):
             # A deadline loop in its own thread (sleep, then a short spin): rclpy timers jitter
             # by milliseconds here at 200 Hz (p99 1.7 ms idle), a sleep loop by ~0.4 ms.
             self._stop = threading.Event()
+            self.context.on_shutdown(self._stop.set)  # SIGINT/SIGTERM: the loop ends first
             self._thread = threading.Thread(target=self._rt_loop, name="plant_loop", daemon=True)
             self._thread.start()
         else:
@@ -194,7 +197,7 @@ class SimNode(Node):
 
     def _on_kappa(self, msg: Vector3Stamped) -> None:
         self.kappa_stamp = max(self.kappa_stamp, time_to_ns(msg.header.stamp))
-        self.learner_present = True
+        self.lockstep.kappa_seen()
         self._pump()
 
     def _command(self) -> tuple[float, bool]:
@@ -276,58 +279,21 @@ class SimNode(Node):
         self.stats.tick(monotonic())
         self._step()
 
-    def _blocked(self) -> bool:
-        """Lockstep: True while the command (or kappa) of the current instant is missing."""
-        t = self.k * self.step_ns
-        need_cmd = self.ctrl_ns > 0 and t % self.ctrl_ns == 0 and self.cmd_stamp < t
-        need_kappa = (
-            self.learn_ns > 0
-            and self.learner_present
-            and t % self.learn_ns == 0
-            and self.kappa_stamp < t
-        )
-        if not (need_cmd or need_kappa):
-            return False
-        now = monotonic()
-        if self._block_t != t:
-            self._block_t, self._block_since, self._last_resend = t, now, now
-        waited = now - self._block_since
-        cfg = self.params.config
-        first = t == 0
-        if need_cmd and waited < (cfg["start_timeout"] if first else cfg["lockstep_timeout"]):
-            return self._resend(now)
-        if need_cmd:
-            self.counts["lockstep_cmd_timeouts"] += 1
-        if need_kappa and waited < (cfg["start_timeout"] if first else cfg["kappa_wait_timeout"]):
-            return self._resend(now)
-        if need_kappa:
-            self.counts["lockstep_kappa_timeouts"] += 1
-            self.learner_present = False  # until a correction arrives again
-        return False
-
-    def _resend(self, now: float) -> bool:
-        if now - self._last_resend >= RESEND_S:
-            self._last_resend = now
-            self.counts["state_resent"] += 1
-            self._publish_state()
-        return True
-
     def _pump(self) -> None:
         """Sim time: advance while lockstep and the wall pacing allow (bounded per call)."""
         if not self.sim_time or not self._audience_ready():
             return
-        speed = self.params.config["speed"]
         for _ in range(200):
-            if self.finished or self._blocked():
+            if self.finished:
                 return
             now = monotonic()
-            if speed > 0:
-                allowed = (now - self._wall0) * speed
-                sim_t = self.k * self.dt
-                if sim_t > allowed:
-                    return
-                if allowed - sim_t > CATCH_UP_S * speed:  # far behind (a stall): drop backlog
-                    self._wall0 = now - sim_t / speed
+            blocked, resend = self.lockstep.blocked(
+                self.k * self.step_ns, self.cmd_stamp, self.kappa_stamp, now
+            )
+            if resend:
+                self._publish_state()
+            if blocked or not self.pacer.may_step(self.k * self.dt, now):
+                return
             self.stats.tick(now)
             self._step()
 
@@ -343,10 +309,10 @@ class SimNode(Node):
             "fell_at": self.fell_at if self.fell_at is not None else math.nan,
             "V_c_state": self.v_state,
             "finished": self.finished,
-            "learner_present": self.learner_present,
+            "learner_present": self.lockstep.learner_present,
         }
         values.update(self.stats.summary())
-        values.update(sorted(self.counts.items()))
+        values.update(sorted((self.counts + self.lockstep.counts).items()))
         if self.sim_time:
             values["real_time_factor"] = t / wall if wall > 0 else math.nan
         level, text = OK, "running"
@@ -357,20 +323,12 @@ class SimNode(Node):
         return [status_msg("plant_sim: loop", level, text, values)]
 
     def _rt_loop(self) -> None:
-        """Real time: call :meth:`_rt_tick` at every multiple of dt (monotonic deadlines)."""
-        period = self.dt
-        t_next = monotonic() + period
-        while not self._stop.is_set():
-            rem = t_next - monotonic()
-            if rem > SPIN_S:
-                self._stop.wait(rem - SPIN_S)
-            while monotonic() < t_next:
-                pass
-            self._rt_tick()
-            t_next += period
-            late = monotonic() - t_next
-            if late > period:  # overrun (a stall): skip the missed instants, do not burst
-                t_next += period * math.ceil(late / period)
+        """Real time: :meth:`_rt_tick` on deadlines; ends quietly when rclpy shuts down."""
+        try:
+            deadline_loop(self.dt, self._rt_tick, self._stop)
+        except Exception:  # publishing into a context that a signal just shut down
+            if self.context.ok():
+                raise
 
     def shutdown(self) -> None:
         """Stop the real-time loop thread, if any."""

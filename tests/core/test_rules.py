@@ -90,3 +90,34 @@ def test_episode_settings_validate_seed_q_diag_and_numbers_from_yaml():
         EpisodeConfig(q_diag=(1.0, math.nan))
     with pytest.raises(ValueError, match=r"q_diag\[1\] must be a number"):
         build_dataclass(EpisodeConfig, {"q_diag": [1.0, "x"]})
+
+
+def test_lockstep_waits_for_the_command_and_correction_of_each_instant():
+    from rwbr_sim.pacing import Lockstep
+
+    ls = Lockstep(ctrl_ns=20 * MS, learn_ns=40 * MS, cmd_timeout=1.0, kappa_timeout=0.2,
+                  start_timeout=30.0)  # fmt: skip
+    assert ls.blocked(5 * MS, -1, -1, 0.0) == (False, False)  # between control instants
+    assert ls.blocked(0, -1, -1, 0.0) == (True, False)  # t = 0: waits for the other nodes
+    assert ls.blocked(0, -1, -1, 0.03) == (True, True)  # ... asking for a re-send each 20 ms
+    assert ls.blocked(0, 0, 0, 0.04) == (False, False)  # command and kappa of t = 0 arrived
+    assert ls.blocked(40 * MS, 40 * MS, 0, 1.0) == (True, False)  # kappa of 40 ms missing
+    assert ls.blocked(40 * MS, 40 * MS, 0, 1.21) == (False, False)  # gave up after 0.2 s ...
+    assert ls.counts["lockstep_kappa_timeouts"] == 1 and not ls.learner_present
+    assert ls.blocked(80 * MS, 80 * MS, 0, 1.3) == (False, False)  # ... learner taken as gone
+    ls.kappa_seen()
+    assert ls.blocked(120 * MS, 120 * MS, 0, 1.4) == (True, False)
+    assert ls.blocked(140 * MS, 20 * MS, 0, 2.0) == (True, False)  # command of 140 ms missing
+    assert ls.blocked(140 * MS, 20 * MS, 0, 3.01) == (False, False)  # after cmd_timeout
+    assert ls.counts["lockstep_cmd_timeouts"] == 1
+
+
+def test_pacer_runs_at_speed_and_drops_a_stall():
+    from rwbr_sim.pacing import Pacer
+
+    p = Pacer(speed=5.0, wall0=0.0, catch_up_s=0.2)
+    assert p.may_step(0.5, 0.1) and not p.may_step(0.51, 0.1)  # 5x wall time at most
+    assert p.may_step(0.5, 10.0)  # 10 s stall: far behind ...
+    assert p.wall0 == pytest.approx(9.9)  # ... the lag is dropped, not burst
+    assert not p.may_step(0.51, 10.0)
+    assert Pacer(speed=0.0, wall0=0.0).may_step(1e6, 0.0)  # 0: as fast as lockstep allows
