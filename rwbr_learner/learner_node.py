@@ -16,7 +16,6 @@ changing ``reset_learner`` to any new value resets its weights.
 
 from __future__ import annotations
 
-import json
 import sys
 from collections import Counter
 from collections.abc import Sequence
@@ -40,11 +39,12 @@ from msg_defs.fields import LEARNER_FIELDS
 from msg_defs.qos import to_rclpy
 from rwbr_common.loop_stats import LoopStats
 from rwbr_common.ros_node import create_diagnostics, monotonic, run_node
-from rwbr_common.ros_params import BoundParams
+from rwbr_common.ros_params import BoundParams, StartupError
 from rwbr_learner.base import SAMPLE_FIELDS, ControlSample
 from rwbr_learner.factory import learner_from_settings
 from rwbr_learner.learner_params import LEARNER_SCHEMA
 from rwbr_learner.tick_grid import DUPLICATE, OUT_OF_ORDER, RESTART, LearnerClock
+from rwbr_learner.weights_file import read_weights, write_weights
 
 FROZEN = ("learner_hz", "trigger", "executor", "diagnostics_hz")
 
@@ -105,13 +105,19 @@ class LearnerNode(Node):
 
     def _load_weights(self) -> None:
         path = self._weights_path()
-        if path is None or not path.exists():
+        if path is None:
             return
-        data = json.loads(path.read_text())
-        if data.get("mode") != self.params.config["mode"]:
-            self.get_logger().warn(f"{path} holds weights of mode {data.get('mode')}: ignored")
+        data = read_weights(path)  # ValueError: the node refuses to start
+        if data is None:
             return
-        self.learner.load_state_dict(data["state"])
+        if data["mode"] != self.params.config["mode"]:
+            self.get_logger().warn(f"{path} holds weights of mode {data['mode']}: ignored")
+            return
+        try:
+            self.learner.load_state_dict(data["state"])
+        except (KeyError, TypeError, ValueError) as exc:
+            raise StartupError(f"weights_file {path} does not fit this learner: {exc}") from None
+        self.counts["weights_loaded"] += 1
         self.get_logger().info(f"weights loaded from {path}")
 
     def save_weights(self) -> Path | None:
@@ -119,11 +125,7 @@ class LearnerNode(Node):
         path = self._weights_path()
         if path is None:
             return None
-        path.parent.mkdir(parents=True, exist_ok=True)
-        data = {"mode": self.params.config["mode"], "state": self.learner.state_dict()}
-        tmp = path.with_suffix(path.suffix + ".tmp")
-        tmp.write_text(json.dumps(data))
-        tmp.replace(path)
+        write_weights(path, self.params.config["mode"], self.learner.state_dict())
         return path
 
     # --- telemetry in, ticks ------------------------------------------------------------------
@@ -203,7 +205,11 @@ class LearnerNode(Node):
     def shutdown(self) -> None:
         """Save the weights if asked to."""
         if self.params.config["save_on_shutdown"]:
-            path = self.save_weights()
+            try:
+                path = self.save_weights()
+            except OSError as exc:
+                print(f"radp_learner: weights NOT saved: {exc}", file=sys.stderr)
+                return
             if path is not None:
                 print(f"radp_learner: weights saved to {path}", file=sys.stderr)
 

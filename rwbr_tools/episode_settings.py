@@ -27,30 +27,3 @@ def load_episode_config(
     if overrides:
         cfg = build_dataclass(EpisodeConfig, overrides, base=cfg)
     return cfg
-
-
-def check_output_path(path: Path | None, what: str) -> None:
-    """Refuse, before any work, an output file path that cannot be written (ValueError)."""
-    if path is None:
-        return
-    if path.is_dir():
-        raise ValueError(f"{what} {path} is a directory, not a file")
-    parent = path.parent if str(path.parent) else Path(".")
-    probe = parent
-    while not probe.exists():  # the first existing ancestor must be a writable directory
-        probe = probe.parent
-    if not probe.is_dir():
-        raise ValueError(f"{what} {path}: {probe} is not a directory")
-    import os
-
-    if not os.access(probe, os.W_OK):
-        raise ValueError(f"{what} {path}: {probe} is not writable")
-
-
-def check_output_dir(path: Path | None, what: str) -> None:
-    """Refuse, before any work, an output directory that cannot be made or written."""
-    if path is None:
-        return
-    if path.exists() and not path.is_dir():
-        raise ValueError(f"{what} {path} exists and is not a directory")
-    check_output_path(path / "probe", what)

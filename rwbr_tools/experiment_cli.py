@@ -8,8 +8,9 @@ import math
 import sys
 from pathlib import Path
 
+from rwbr_common.paths import check_output_dir, check_output_path
 from rwbr_tools.episode import CONTROLLERS
-from rwbr_tools.episode_settings import check_output_dir, check_output_path, load_episode_config
+from rwbr_tools.episode_settings import load_episode_config
 from rwbr_tools.experiment import format_table, run_table
 
 
