@@ -98,7 +98,7 @@ def test_running_nodes_stop_cleanly_on_signals(tmp_path, signum):
         }
         # up and running: each publishes its diagnostics (and the sim steps in real time)
         ros.probe.wait_for_publishers(DIAGNOSTICS.name, count=3, timeout=20.0)
-        for name, proc in procs.items():
+        for proc in procs.values():
             assert proc.running(), proc.output()
             proc.send_signal(signum)
             code = proc.wait(timeout=15.0)
