@@ -28,7 +28,7 @@ from rwbr_bag.info import bag_info
 from rwbr_bag.recover import recover_bag
 from rwbr_tools.cli import main
 
-REPO = Path(__file__).resolve().parents[1]
+REPO = Path(__file__).resolve().parents[2]
 FIXTURE = REPO / "bags" / "fixtures" / "rs_tsmc_case2_3s"
 T0 = 10**9
 N_IMU = 600
