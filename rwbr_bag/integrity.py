@@ -211,6 +211,7 @@ class _Scan:
         self.index_of: dict[int, tuple[int, ChunkIndex]] = {}
         self.visited: set[int] = set()
         self.kept: list[tuple[int, list[Message]]] = []
+        self.last_bad: BadChunk | None = None
 
     # --- summary ------------------------------------------------------------------------------
 
@@ -360,81 +361,84 @@ class _Scan:
         return nxt
 
     def walk(self) -> None:
-        data, out = self.data, self.out
-        pos = len(MAGIC)
-        last_bad: BadChunk | None = None
-        while pos < self.limit:
+        """Walk the data section record by record, from the header to DataEnd (or the end)."""
+        pos: int | None = len(MAGIC)
+        self.last_bad = None  # the message indexes right after a bad chunk belong to it
+        while pos is not None and pos < self.limit:
             if pos + RECORD_HEADER > self.limit:
-                out.problems.append(f"file ends inside a record header at offset {pos}")
-                out.dropped_bytes += self.limit - pos
+                self.out.problems.append(f"file ends inside a record header at offset {pos}")
+                self.out.dropped_bytes += self.limit - pos
                 return
-            opcode, length = data[pos], _u64(data, pos + 1)
-            end = pos + RECORD_HEADER + length
-            if opcode == Opcode.CHUNK or pos in self.index_of:
-                stop = _chunk_end(data, pos, self.limit) if opcode == Opcode.CHUNK else None
-                known = self.index_of.get(pos)
-                if stop is None and known and pos + known[1].chunk_length <= self.limit:
-                    last_bad = self.bad(pos, pos + known[1].chunk_length, "damaged chunk header")
-                    pos += known[1].chunk_length
-                    continue
-                if stop is None:
-                    if end > self.limit and self.resync(pos + 1, self.limit) is None:
-                        out.problems.append(
-                            f"file ends inside chunk {self.chunk_index(pos)} at offset {pos}: "
-                            f"{self.limit - pos} B dropped"
-                        )
-                        out.dropped_bytes += self.limit - pos
-                        return
-                    nxt = self.skip(pos, "damaged chunk header")
-                    last_bad = out.bad_chunks[-1] if out.bad_chunks else None
-                    if nxt is None:
-                        return
-                    pos = nxt
-                    continue
-                last_bad = self.chunk(pos, stop)
-                pos = stop
-                continue
-            if opcode not in _OPCODES or end > self.limit or not _lengths_agree(data, pos, end):
-                last_bad = None
-                nxt = self.skip(pos, f"unreadable record (opcode {opcode:#04x})")
-                if nxt is None:
-                    return
-                pos = nxt
-                continue
-            body = _stream(data[pos + RECORD_HEADER : end])
-            try:
-                if opcode == Opcode.MESSAGE_INDEX:
-                    if last_bad is not None:  # the index of a dropped chunk tells what it held
-                        mi = MessageIndex.read(body)
-                        last_bad.channel_ids.add(mi.channel_id)
-                        if last_bad.offset not in self.index_of:
-                            last_bad.messages = (last_bad.messages or 0) + len(mi.records)
-                    pos = end
-                    continue
-                last_bad = None
-                if opcode == Opcode.HEADER:
-                    h = Header.read(body)
-                    out.profile, out.library = h.profile, h.library
-                elif opcode in (Opcode.SCHEMA, Opcode.CHANNEL):
-                    self.keep(pos, [(Schema if opcode == Opcode.SCHEMA else Channel).read(body)])
-                elif opcode == Opcode.MESSAGE:
-                    self.keep(pos, [Message.read(body, length)])
-                elif opcode == Opcode.DATA_END:
-                    stored = struct.unpack_from("<I", data, pos + RECORD_HEADER)[0]
-                    crc = zlib.crc32(memoryview(data)[:pos])
-                    if stored and crc != stored and not out.bad_chunks and not out.problems:
-                        out.problems.append(
-                            f"data section CRC mismatch (stored {stored:#010x}, computed "
-                            f"{crc:#010x}): damage outside the chunks (message indexes?)"
-                        )
-                    return
-                elif opcode == Opcode.FOOTER:
-                    return
-            except READ_ERRORS as exc:
-                out.problems.append(
-                    f"damaged {Opcode(opcode).name} record at offset {pos}: {describe(exc)}"
-                )
-            pos = end
+            if self.data[pos] == Opcode.CHUNK or pos in self.index_of:
+                pos = self.at_chunk(pos)
+            else:
+                pos = self.at_record(pos)
+
+    def at_chunk(self, pos: int) -> int | None:
+        """Read the chunk at ``pos``, or get past it; the next offset (None: stop)."""
+        data, out = self.data, self.out
+        stop = _chunk_end(data, pos, self.limit) if data[pos] == Opcode.CHUNK else None
+        if stop is not None:
+            self.last_bad = self.chunk(pos, stop)
+            return stop
+        known = self.index_of.get(pos)
+        if known and pos + known[1].chunk_length <= self.limit:  # the summary knows its extent
+            self.last_bad = self.bad(pos, pos + known[1].chunk_length, "damaged chunk header")
+            return pos + known[1].chunk_length
+        end = pos + RECORD_HEADER + _u64(data, pos + 1)
+        if end > self.limit and self.resync(pos + 1, self.limit) is None:
+            out.problems.append(
+                f"file ends inside chunk {self.chunk_index(pos)} at offset {pos}: "
+                f"{self.limit - pos} B dropped"
+            )
+            out.dropped_bytes += self.limit - pos
+            return None
+        nxt = self.skip(pos, "damaged chunk header")
+        self.last_bad = out.bad_chunks[-1] if nxt is not None else None
+        return nxt
+
+    def at_record(self, pos: int) -> int | None:
+        """Read the (non-chunk) record at ``pos``; the next offset (None: end of data)."""
+        data, out = self.data, self.out
+        opcode, length = data[pos], _u64(data, pos + 1)
+        end = pos + RECORD_HEADER + length
+        if opcode not in _OPCODES or end > self.limit or not _lengths_agree(data, pos, end):
+            self.last_bad = None
+            return self.skip(pos, f"unreadable record (opcode {opcode:#04x})")
+        body = _stream(data[pos + RECORD_HEADER : end])
+        try:
+            if opcode == Opcode.MESSAGE_INDEX:
+                bad = self.last_bad
+                if bad is not None:  # the index of a dropped chunk tells what it held
+                    mi = MessageIndex.read(body)
+                    bad.channel_ids.add(mi.channel_id)
+                    if bad.offset not in self.index_of:
+                        bad.messages = (bad.messages or 0) + len(mi.records)
+                return end
+            self.last_bad = None
+            if opcode == Opcode.HEADER:
+                h = Header.read(body)
+                out.profile, out.library = h.profile, h.library
+            elif opcode in (Opcode.SCHEMA, Opcode.CHANNEL):
+                self.keep(pos, [(Schema if opcode == Opcode.SCHEMA else Channel).read(body)])
+            elif opcode == Opcode.MESSAGE:
+                self.keep(pos, [Message.read(body, length)])
+            elif opcode == Opcode.DATA_END:
+                stored = struct.unpack_from("<I", data, pos + RECORD_HEADER)[0]
+                crc = zlib.crc32(memoryview(data)[:pos])
+                if stored and crc != stored and not out.bad_chunks and not out.problems:
+                    out.problems.append(
+                        f"data section CRC mismatch (stored {stored:#010x}, computed "
+                        f"{crc:#010x}): damage outside the chunks (message indexes?)"
+                    )
+                return None
+            elif opcode == Opcode.FOOTER:
+                return None
+        except READ_ERRORS as exc:
+            out.problems.append(
+                f"damaged {Opcode(opcode).name} record at offset {pos}: {describe(exc)}"
+            )
+        return end
 
     def run(self) -> FileScan:
         out = self.out
