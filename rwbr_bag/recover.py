@@ -75,7 +75,8 @@ class RecoveryReport:
                 continue
             lines.append(
                 f"{f.path}: rewritten with {f.messages_kept} messages from {f.chunks_kept} good "
-                f"chunks; dropped {len(f.bad_chunks)} bad chunks, {f.bytes_dropped} B in all"
+                f"chunks; dropped {len(f.bad_chunks)} bad chunk{'' if len(f.bad_chunks) == 1 else 's'}, "
+                f"{f.bytes_dropped} B in all"
             )
             lines += [f"  dropped {b.describe()}" for b in f.bad_chunks]
             lines += [f"  {p}" for p in f.problems]
