@@ -73,9 +73,10 @@ class RecoveryReport:
                     "CRCs good, left as is"
                 )
                 continue
+            n_bad = len(f.bad_chunks)
             lines.append(
                 f"{f.path}: rewritten with {f.messages_kept} messages from {f.chunks_kept} good "
-                f"chunks; dropped {len(f.bad_chunks)} bad chunk{'' if len(f.bad_chunks) == 1 else 's'}, "
+                f"chunks; dropped {n_bad} bad chunk{'' if n_bad == 1 else 's'}, "
                 f"{f.bytes_dropped} B in all"
             )
             lines += [f"  dropped {b.describe()}" for b in f.bad_chunks]
