@@ -15,7 +15,8 @@ import argparse
 import os
 import sys
 
-from rwbr_tools.up import UpOptions, run_up
+from rwbr_tools.up.options import UpOptions
+from rwbr_tools.up.run import run_up
 
 
 def main() -> int:

@@ -55,6 +55,7 @@ radp_learner:
     r: 1.0
     weights_file: ''
     save_on_shutdown: true
+    save_period: 0.0
     reset_learner: 0
     executor: events
     diagnostics_hz: 1.0

@@ -38,7 +38,7 @@ from msg_defs.diagnostics import OK, WARN, status_msg
 from msg_defs.fields import LEARNER_FIELDS
 from msg_defs.qos import to_rclpy
 from rwbr_common.loop_stats import LoopStats
-from rwbr_common.ros_node import create_diagnostics, monotonic, run_node
+from rwbr_common.ros_node import create_diagnostics, monotonic, run_node, steady_clock
 from rwbr_common.ros_params import BoundParams, StartupError
 from rwbr_learner.base import SAMPLE_FIELDS, ControlSample
 from rwbr_learner.factory import learner_from_settings
@@ -46,7 +46,7 @@ from rwbr_learner.learner_params import LEARNER_SCHEMA
 from rwbr_learner.tick_grid import DUPLICATE, OUT_OF_ORDER, RESTART, LearnerClock
 from rwbr_learner.weights_file import read_weights, write_weights
 
-FROZEN = ("learner_hz", "trigger", "executor", "diagnostics_hz")
+FROZEN = ("learner_hz", "trigger", "executor", "diagnostics_hz", "save_period")
 
 
 class LearnerNode(Node):
@@ -80,6 +80,8 @@ class LearnerNode(Node):
         )
         if cfg["trigger"] == "timer":
             self.timer = self.create_timer(self.period, self._on_timer)
+        if cfg["save_period"] > 0 and cfg["weights_file"]:
+            self.create_timer(cfg["save_period"], self._periodic_save, clock=steady_clock())
         create_diagnostics(self, 1.0 / cfg["diagnostics_hz"], self._diagnostics)
 
     # --- parameters and weights ---------------------------------------------------------------
@@ -127,6 +129,14 @@ class LearnerNode(Node):
             return None
         write_weights(path, self.params.config["mode"], self.learner.state_dict())
         return path
+
+    def _periodic_save(self) -> None:
+        try:
+            self.save_weights()
+            self.counts["weights_saved"] += 1
+        except OSError as exc:
+            self.counts["weights_save_failed"] += 1
+            self.get_logger().warn(f"weights not saved: {exc}")
 
     # --- telemetry in, ticks ------------------------------------------------------------------
 

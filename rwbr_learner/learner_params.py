@@ -8,6 +8,7 @@ from rwbr_common.ros_params import (
     COMMON_SCALARS,
     NodeSchema,
     Scalar,
+    non_negative,
     one_of,
     positive,
     q_diag_check,
@@ -40,6 +41,12 @@ LEARNER_SCHEMA = NodeSchema(
         "r": Scalar(1.0, "R of eq. 11", positive("r")),
         "weights_file": Scalar("", "JSON weights: loaded at start if it exists, saved on exit"),
         "save_on_shutdown": Scalar(True, "save weights to weights_file on shutdown"),
+        "save_period": Scalar(
+            0.0,
+            "wall s between two saves of the weights to weights_file (0: at shutdown only); "
+            "a process killed outright saves nothing on its way out",
+            non_negative("save_period"),
+        ),
         "reset_learner": Scalar(0, "change the value to reset the learner's weights"),
         **COMMON_SCALARS,
     },

@@ -7,8 +7,9 @@ real-time deadline loop. ``plant_sim`` only wires these to its topics and timers
   command is waited for at most ``cmd_timeout`` wall seconds, a missing correction at most
   ``kappa_timeout`` (then it advances and says so); the first instant waits ``start_timeout``
   for the other nodes to come up. While waiting it asks for the state to be re-sent every
-  ``resend_s`` (a message lost before discovery must not stall the graph). After a correction
-  timeout the learner is taken as gone until a correction arrives again.
+  ``resend_s`` (a message lost before discovery must not stall the graph). After a timeout the
+  controller (or the learner) is taken as gone until a command (a correction) arrives again, so
+  a dead node costs one timeout, not one per instant.
 - :class:`Pacer` (sim time): sim time runs at most ``speed`` times wall time (0: as fast as
   lockstep allows); a lag beyond ``catch_up_s`` of wall time (a stall) is dropped, not burst.
 - :func:`deadline_loop` (real time): call a function at every multiple of a period on the
@@ -37,6 +38,7 @@ class Lockstep:
     start_timeout: float
     resend_s: float = 0.02
     learner_present: bool = field(init=False)
+    controller_present: bool = field(init=False, default=True)
     counts: Counter[str] = field(default_factory=Counter)
     _block_t: int | None = field(default=None, init=False)
     _since: float = field(default=0.0, init=False)
@@ -45,6 +47,10 @@ class Lockstep:
     def __post_init__(self) -> None:
         self.learner_present = self.learn_ns > 0
 
+    def command_seen(self) -> None:
+        """A command arrived: the controller is there (again)."""
+        self.controller_present = True
+
     def kappa_seen(self) -> None:
         """A correction arrived: the learner is there (again)."""
         self.learner_present = True
@@ -52,7 +58,12 @@ class Lockstep:
     def blocked(self, t_ns: int, cmd_stamp: int, kappa_stamp: int, now: float) -> tuple[bool, bool]:
         """(blocked, resend) at plant time ``t_ns`` with the newest command and correction
         stamps seen, at wall time ``now``: whether to wait, and whether to re-send the state."""
-        need_cmd = self.ctrl_ns > 0 and t_ns % self.ctrl_ns == 0 and cmd_stamp < t_ns
+        need_cmd = (
+            self.ctrl_ns > 0
+            and self.controller_present
+            and t_ns % self.ctrl_ns == 0
+            and cmd_stamp < t_ns
+        )
         need_kappa = (
             self.learn_ns > 0
             and self.learner_present
@@ -69,6 +80,7 @@ class Lockstep:
             return True, self._resend(now)
         if need_cmd:
             self.counts["lockstep_cmd_timeouts"] += 1
+            self.controller_present = False  # until a command arrives again
         if need_kappa and waited < (self.start_timeout if first else self.kappa_timeout):
             return True, self._resend(now)
         if need_kappa:

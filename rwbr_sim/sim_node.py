@@ -189,6 +189,7 @@ class SimNode(Node):
         self.tau_cmd = cmd.tau
         self.cmd_stamp = cmd.stamp_ns
         self.cmd_rx = self._now_s()
+        self.lockstep.command_seen()
         sent = self._sent.get(cmd.stamp_ns)
         if sent is not None:  # sensor publish -> command receipt, wall time, both time bases
             self.stats.latency(monotonic() - sent)

@@ -14,7 +14,7 @@ import sys
 #: Modules that register subcommands, in the order ``--help`` lists them.
 TOOL_MODULES: tuple[str, ...] = (
     "rwbr_tools.experiment_cli",
-    "rwbr_tools.up_cli",
+    "rwbr_tools.up.cli",
     "rwbr_bag.cli",
 )
 

@@ -109,7 +109,10 @@ def test_lockstep_waits_for_the_command_and_correction_of_each_instant():
     assert ls.blocked(120 * MS, 120 * MS, 0, 1.4) == (True, False)
     assert ls.blocked(140 * MS, 20 * MS, 0, 2.0) == (True, False)  # command of 140 ms missing
     assert ls.blocked(140 * MS, 20 * MS, 0, 3.01) == (False, False)  # after cmd_timeout
-    assert ls.counts["lockstep_cmd_timeouts"] == 1
+    assert ls.counts["lockstep_cmd_timeouts"] == 1 and not ls.controller_present
+    assert ls.blocked(160 * MS, 20 * MS, 160 * MS, 3.02) == (False, False)  # gone: no wait
+    ls.command_seen()
+    assert ls.blocked(180 * MS, 20 * MS, 0, 3.03) == (True, False)
 
 
 def test_pacer_runs_at_speed_and_drops_a_stall():

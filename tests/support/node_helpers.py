@@ -58,12 +58,12 @@ class Spinner:
 
 
 def run_up(env: dict[str, str], tmp_path: Path, *args: str, timeout: float = 120.0) -> dict:
-    """``python -m rwbr_tools.up_cli ARGS --json F``; the summary object."""
+    """``python -m rwbr_tools.up.cli ARGS --json F``; the summary object."""
     out = Path(tmp_path) / "up.json"
     cmd = [
         sys.executable,
         "-m",
-        "rwbr_tools.up_cli",
+        "rwbr_tools.up.cli",
         *args,
         "--json",
         str(out),

@@ -1,4 +1,4 @@
-"""``rwbr up``: start the whole ROS 2 graph for one episode (see rwbr_tools.up)."""
+"""``rwbr up``: start the whole ROS 2 graph for one episode (see rwbr_tools.up.run)."""
 
 from __future__ import annotations
 
@@ -10,6 +10,7 @@ from pathlib import Path
 from typing import Any
 
 from rwbr_control.modes import MODES
+from rwbr_tools.up.options import RESTARTABLE
 
 
 def register(subparsers: Any) -> None:
@@ -55,12 +56,27 @@ def register(subparsers: Any) -> None:
     )
     p.add_argument("--log-dir", type=Path, default=None, help="node logs (default: a tmp dir)")
     p.add_argument("--no-status", action="store_true", help="no live status line")
+    p.add_argument(
+        "--restart",
+        action="append",
+        default=[],
+        choices=RESTARTABLE,
+        help="bring this node back when it dies (repeatable); a restarted radp_learner resumes "
+        "from the weights it saved last (every --save-period s)",
+    )
+    p.add_argument(
+        "--save-period",
+        type=float,
+        default=2.0,
+        help="s between two saves of the learner's weights with --restart radp_learner",
+    )
     p.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
     """Run ``rwbr up``; exit code 0 if the episode completed without a fall."""
-    from rwbr_tools.up import UpOptions, run_up
+    from rwbr_tools.up.options import UpOptions
+    from rwbr_tools.up.run import run_up
 
     try:
         opts = UpOptions(
@@ -77,6 +93,8 @@ def run(args: argparse.Namespace) -> int:
             log_dir=args.log_dir,
             params_files=args.params_file,
             rt_priority=args.rt_priority,
+            restart=tuple(args.restart),
+            save_period=args.save_period,
         )
     except ValueError as exc:
         print(f"rwbr up: {exc}", file=sys.stderr)
@@ -102,7 +120,7 @@ def run(args: argparse.Namespace) -> int:
 
 
 def main(argv: list[str] | None = None) -> int:
-    """``python -m rwbr_tools.up_cli ...`` (the same as ``rwbr up ...``)."""
+    """``python -m rwbr_tools.up.cli ...`` (the same as ``rwbr up ...``)."""
     parser = argparse.ArgumentParser(prog="rwbr")
     register(parser.add_subparsers(dest="command"))
     return run(parser.parse_args(["up", *(sys.argv[1:] if argv is None else argv)]))

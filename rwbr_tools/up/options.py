@@ -1,0 +1,117 @@
+"""What ``rwbr up`` runs: its options, and the parameters and command line of each node."""
+
+from __future__ import annotations
+
+import math
+import sys
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from rwbr_common.ros_params import ros_args
+from rwbr_control.modes import MODES
+
+#: module of each node executable (the names of setup.py's console scripts)
+MODULES = {
+    "plant_sim": "rwbr_sim.sim_node",
+    "tsmc_controller": "rwbr_control.tsmc_node",
+    "radp_learner": "rwbr_learner.learner_node",
+    "recorder": "rwbr_bag.recorder_node",
+}
+#: nodes ``--restart`` may bring back after they die
+RESTARTABLE = ("radp_learner", "recorder")
+
+
+@dataclass
+class UpOptions:
+    """Settings of one ``rwbr up`` run."""
+
+    case: int = 1
+    controller: str = "rs-tsmc"
+    duration: float = 50.0
+    speed: float = 1.0
+    sim_time: bool = False
+    control_hz: float = 50.0
+    learner_hz: float = 25.0
+    sim_rate: float = 0.0  # 0: 200 Hz in real time, control_hz on sim time
+    rt_priority: int = 50  # SCHED_FIFO of plant_sim and tsmc_controller in real time (0: off)
+    record: Path | None = None
+    json_path: Path | None = None
+    domain_id: int | None = None
+    status: bool = True
+    log_dir: Path | None = None
+    params_files: list[Path] = field(default_factory=list)
+    extra: dict[str, dict[str, Any]] = field(default_factory=dict)  # node -> {param: value}
+    start_timeout: float = 30.0
+    restart: tuple[str, ...] = ()  # nodes to bring back when they die (RESTARTABLE)
+    save_period: float = 2.0  # s: the learner saves its weights this often (for --restart)
+
+    def __post_init__(self) -> None:
+        if self.controller not in MODES:
+            raise ValueError(f"controller must be one of {MODES}, got {self.controller!r}")
+        if self.case not in (0, 1, 2):
+            raise ValueError(f"case must be 0, 1 or 2, got {self.case!r}")
+        if not (self.duration > 0 and math.isfinite(self.duration)):
+            raise ValueError(f"duration must be > 0, got {self.duration!r}")
+        if not (0 <= self.rt_priority <= 99):
+            raise ValueError(f"rt_priority must be in 0..99, got {self.rt_priority!r}")
+        if not (self.save_period > 0 and math.isfinite(self.save_period)):
+            raise ValueError(f"save_period must be > 0, got {self.save_period!r}")
+        bad = [n for n in self.restart if n not in RESTARTABLE]
+        if bad:
+            raise ValueError(f"--restart takes {RESTARTABLE}, got {bad}")
+        if not (self.speed >= 0 and math.isfinite(self.speed)):
+            raise ValueError(f"speed must be >= 0 (0: as fast as possible), got {self.speed!r}")
+
+    @property
+    def on_sim_time(self) -> bool:
+        return self.sim_time or self.speed != 1.0
+
+
+def node_params(opts: UpOptions, log_dir: Path) -> dict[str, dict[str, Any]]:
+    """The ROS parameters ``rwbr up`` gives each node."""
+    sim_t = opts.on_sim_time
+    sim: dict[str, Any] = {
+        "disturbance.case": opts.case,
+        "duration": opts.duration,
+        "rate_hz": opts.sim_rate or (opts.control_hz if sim_t else 200.0),
+        "publish_clock": sim_t,
+        # hold t = 0 until controller (+ recorder) and the monitor (+ recorder) have matched
+        "wait_subscribers": 1 + (opts.record is not None),
+        "wait_telemetry_subscribers": 1 + (opts.record is not None),
+    }
+    if sim_t:
+        sim.update(
+            speed=opts.speed,
+            lockstep_period=1.0 / opts.control_hz,
+            lockstep_learner_period=1.0 / opts.learner_hz,
+            start_timeout=opts.start_timeout,
+        )
+    out = {
+        "plant_sim": sim,
+        "tsmc_controller": {"mode": opts.controller, "control_hz": opts.control_hz},
+        "radp_learner": {"mode": opts.controller, "learner_hz": opts.learner_hz},
+    }
+    if "radp_learner" in opts.restart:
+        # a restarted learner resumes from the weights it saved last (periodically: a killed
+        # process saves nothing on its way out)
+        out["radp_learner"]["weights_file"] = str(log_dir / "radp_learner_weights.json")
+        out["radp_learner"]["save_period"] = opts.save_period
+    if not sim_t and opts.rt_priority > 0:
+        # the loop of robot and board: keep it on time when other processes burst
+        out["plant_sim"]["rt_priority"] = opts.rt_priority
+        out["tsmc_controller"]["rt_priority"] = opts.rt_priority
+    if sim_t:
+        out["tsmc_controller"]["use_sim_time"] = True
+        out["radp_learner"]["use_sim_time"] = True
+    for node, extra in opts.extra.items():
+        out.setdefault(node, {}).update(extra)
+    return out
+
+
+def node_argv(name: str, params: dict[str, Any], params_files: list[Path]) -> list[str]:
+    """``python -m <module> --ros-args [--params-file F ...] -p k:=v ...`` for node ``name``."""
+    argv = [sys.executable, "-m", MODULES[name], "--ros-args"]
+    for f in params_files:
+        argv += ["--params-file", str(f)]
+    return argv + ros_args(params)

@@ -1,0 +1,179 @@
+"""``rwbr up``: the whole graph as separate processes (what ``ros2 launch`` would do).
+
+Starts ``tsmc_controller`` and ``radp_learner`` (and the recorder with ``record``), waits until
+they are discovered, then starts ``plant_sim``; a monitor node in this process follows the
+telemetry, prints a live status line and, at the end, a summary. Every process is stopped
+(SIGINT, then SIGKILL after a timeout) at the end of the episode, on a fall, or on Ctrl-C.
+
+Every node is supervised: when one dies, ``rwbr up`` says which and how (exit code or signal)
+and what follows. The controller goes on with plain TSMC when the learner dies (its last
+correction expires after its horizon); with ``restart=("radp_learner",)`` the learner is
+started again and resumes from the weights it saved last. When the controller dies the plant
+drops to zero torque after its ``cmd_timeout``; when plant_sim dies the episode ends.
+
+With ``speed != 1`` (or ``sim_time``) the graph runs on sim time: the simulator publishes /clock,
+every node has use_sim_time, and the simulator runs in lockstep with the controller and the
+learner (it waits for the command and the correction of each instant), which reproduces the
+batch episode of ``rwbr_tools.episode`` exactly at any speed the machine can keep up with.
+"""
+
+from __future__ import annotations
+
+import json
+import signal
+import sys
+import tempfile
+import time
+from pathlib import Path
+from typing import Any, TextIO
+
+from msg_defs import CONTROL_TELEMETRY, GAIN_CORRECTION, IMU
+from rwbr_tools.up.monitor import Monitor
+from rwbr_tools.up.options import MODULES, UpOptions, node_argv, node_params
+from rwbr_tools.up.processes import (
+    Death,
+    Proc,
+    Supervisor,
+    cpu_seconds,
+    ros_environment,
+    start_proc,
+)
+from rwbr_tools.up.summary import status_line, summarize
+
+#: What follows when a node dies (and is not restarted).
+CONSEQUENCE = {
+    "radp_learner": "tsmc_controller goes on with plain TSMC (the last correction expires "
+    "after its horizon)",
+    "tsmc_controller": "no more torque commands: plant_sim applies zero torque after its "
+    "cmd_timeout",
+    "recorder": "the bag ends here (`rwbr bag recover` closes it)",
+    "plant_sim": "the episode ends",
+}
+STOP_ORDER = ["plant_sim", "tsmc_controller", "radp_learner", "recorder"]  # recorder drains last
+
+
+def _launcher(opts: UpOptions, env: dict[str, str], log_dir: Path) -> Any:
+    params = node_params(opts, log_dir)
+
+    def start(name: str) -> Proc:
+        if name == "recorder":
+            argv = [sys.executable, "-m", MODULES["recorder"], "--output", str(opts.record)]
+            if opts.on_sim_time:
+                argv += ["--ros-args", "-p", "use_sim_time:=true"]
+        else:
+            argv = node_argv(name, params[name], opts.params_files)
+        return start_proc(name, argv, env, log_dir)
+
+    return start
+
+
+def _graph_ready(mon: Monitor, sup: Supervisor) -> bool:
+    for name, p in sup.procs.items():
+        if p.popen.poll() is not None:
+            raise RuntimeError(f"{name} exited early:\n{p.log.read_text()[-2000:]}")
+    n = mon.node
+    return (
+        n.count_publishers(CONTROL_TELEMETRY.name) >= 1
+        and n.count_subscribers(CONTROL_TELEMETRY.name) >= 2
+        and n.count_publishers(GAIN_CORRECTION.name) >= 1
+        and n.count_subscribers(IMU.name) >= 1
+    )
+
+
+def _report(death: Death, t: float, out: TextIO) -> dict[str, Any]:
+    action = "restarted" if death.restarted else CONSEQUENCE.get(death.name, "")
+    print(f"\nrwbr up: {death.name} {death.how} at t = {t:.2f} s: {action}", file=out)
+    return {"t": t, "node": death.name, "how": death.how, "code": death.code, "action": action}
+
+
+def _write_pids(sup: Supervisor, log_dir: Path) -> None:
+    (log_dir / "pids.json").write_text(json.dumps(sup.pids()))
+
+
+def run_up(opts: UpOptions, out: TextIO = sys.stderr) -> dict[str, Any]:
+    """Run the graph for one episode; returns the summary (also written to ``json_path``).
+
+    The pid of every node is kept in ``<log_dir>/pids.json`` (updated after a restart).
+    """
+    log_dir = opts.log_dir or Path(tempfile.mkdtemp(prefix="rwbr_up_"))
+    log_dir.mkdir(parents=True, exist_ok=True)
+    env = ros_environment(opts.domain_id, log_dir)
+    sup = Supervisor(_launcher(opts, env, log_dir), restart=opts.restart)
+    domain = opts.domain_id if opts.domain_id is not None else env.get("ROS_DOMAIN_ID")
+    mon = Monitor(int(domain) if domain is not None else None, env)
+    summary: dict[str, Any] = {}
+    events: list[dict[str, Any]] = []
+    start = time.monotonic()
+
+    def on_term(signum: int, frame: Any) -> None:
+        raise KeyboardInterrupt
+
+    old_term = signal.signal(signal.SIGTERM, on_term)
+    interrupted = False
+    try:
+        sup.start("tsmc_controller")
+        sup.start("radp_learner")
+        if opts.record is not None:
+            sup.start("recorder")
+        mon.wait_for(lambda: _graph_ready(mon, sup), opts.start_timeout, "the graph")
+        sup.start("plant_sim")
+        _write_pids(sup, log_dir)
+        cpu0 = {n: (cpu_seconds(p.popen.pid), time.monotonic()) for n, p in sup.procs.items()}
+        speed = opts.speed if opts.on_sim_time else 1.0
+        wall_limit = opts.start_timeout + (opts.duration / speed if speed > 0 else 600.0) * 3 + 30
+        last_status = 0.0
+        tty = out.isatty() if hasattr(out, "isatty") else False
+        t_start: float | None = None
+        while True:
+            mon.spin(0.05)
+            now = time.monotonic()
+            if t_start is None and mon.sim_first_wall is not None:
+                t_start = mon.sim_first_wall
+            wall = now - (t_start or now)
+            deaths = sup.poll()
+            for d in deaths:
+                events.append(_report(d, mon.sim.get("t", 0.0), out))
+            if deaths:
+                _write_pids(sup, log_dir)
+            if opts.status and now - last_status > 0.5:
+                last_status = now
+                line = status_line(opts, mon, wall)
+                out.write(("\r" + line) if tty else (line + "\n"))
+                out.flush()
+            if mon.sim.get("t", -1.0) >= opts.duration - 1e-6:
+                break
+            if mon.sim.get("fell", 0.0) > 0.5:
+                print("\nrwbr up: the robot fell", file=out)
+                break
+            if "plant_sim" in sup.dead:
+                break
+            if now - start > wall_limit:
+                print("\nrwbr up: wall-time limit reached", file=out)
+                break
+        mon.spin(0.3)  # the last telemetry of the controller
+        wall = time.monotonic() - (t_start or start)
+        summary = summarize(opts, mon, wall)
+        summary["cpu_percent"] = {
+            n: 100.0 * (cpu_seconds(p.popen.pid) - cpu0[n][0]) / (time.monotonic() - cpu0[n][1])
+            for n, p in sup.procs.items()
+            if n in cpu0
+        }
+    except KeyboardInterrupt:
+        interrupted = True
+        print("\nrwbr up: interrupted, stopping", file=out)
+        summary = summarize(opts, mon, time.monotonic() - start)
+    finally:
+        codes = sup.stop_all(STOP_ORDER)
+        mon.close()
+        signal.signal(signal.SIGTERM, old_term)
+        summary["exit_codes"] = codes
+        summary["events"] = events
+        summary["restarts"] = dict(sup.restarts)
+        summary["interrupted"] = interrupted
+        summary["log_dir"] = str(log_dir)
+    if opts.status:
+        out.write("\n")
+    if opts.json_path is not None:
+        opts.json_path.parent.mkdir(parents=True, exist_ok=True)
+        opts.json_path.write_text(json.dumps(summary, indent=2, default=str))
+    return summary
