@@ -267,8 +267,8 @@ def _replay_once(recorded: Any, tmp: Path) -> tuple[list[float], float, float]:
 
 def test_replay_reproduces_messages_and_timing(recorded: Any, tmp_path: Path) -> None:
     # every message, same bytes, same order (checked inside); and the bag's pace: the replay
-    # neither bursts nor drags (its p99 spacing error is a figure of benchmarks/bench_recorder.py,
-    # not an assertion here: it depends on the load of the host)
+    # neither bursts nor drags (its p99 spacing error is printed, `pytest -s`, not asserted: it
+    # depends on the load of the host)
     errors, span_recv, span_bag = _replay_once(recorded, tmp_path / "a")
     assert abs(span_recv - span_bag) < 0.1 * span_bag + 0.2, (span_recv, span_bag)
     assert errors[len(errors) // 2] < 0.005, f"median spacing error {errors[len(errors) // 2]}"
