@@ -19,7 +19,7 @@ MODULES = {
     "recorder": "rwbr_bag.recorder_node",
 }
 #: nodes ``--restart`` may bring back after they die
-RESTARTABLE = ("radp_learner", "recorder")
+RESTARTABLE = ("radp_learner",)
 
 
 @dataclass
