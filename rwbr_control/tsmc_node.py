@@ -45,6 +45,7 @@ from msg_defs.qos import to_rclpy
 from rwbr_common.loop_stats import LoopStats
 from rwbr_common.ros_node import create_diagnostics, monotonic, run_node
 from rwbr_common.ros_params import BoundParams
+from rwbr_control.control_grid import ControlGrid
 from rwbr_control.controller_params import CONTROLLER_SCHEMA
 from rwbr_control.cost import CostAccumulator
 from rwbr_control.kappa_hold import PLAIN_TSMC, KappaHold
@@ -64,10 +65,8 @@ class ControllerNode(Node):
         self.ctrl = Tsmc(cfg["gains"], cfg["nominal"], cfg["bounds"])
         self.period_ns = round(1e9 / cfg["control_hz"])
         self.period_s = self.period_ns * 1e-9
-        self.tol_ns = min(self.period_ns // 4, round(cfg["grid_tolerance"] * 1e9))
+        self.grid = ControlGrid(self.period_ns, round(cfg["grid_tolerance"] * 1e9))
         self.sim_time = bool(self.get_parameter("use_sim_time").value)
-        self.next_ns: int | None = None
-        self.t0_ns: int | None = None
         self.latest: RollSample | None = None
         self.hold = KappaHold(self.ctrl.bounds)
         self.last_tick_stamp = -1
@@ -142,10 +141,10 @@ class ControllerNode(Node):
             self._reject("state", "out_of_order")
             return
         self.latest = sample
-        if self.next_ns is None:
-            self.next_ns = stamp
-            self.t0_ns = stamp
-        if stamp >= self.next_ns - self.tol_ns:
+        step, restarted = self.grid.due(stamp)
+        if restarted:
+            self.stats.restart()
+        if step:
             self._step(sample, rx)
 
     def kappa_at(self, stamp_ns: int) -> tuple[tuple[float, float], bool]:
@@ -161,12 +160,7 @@ class ControllerNode(Node):
     # --- control step -------------------------------------------------------------------------
 
     def _step(self, sample: RollSample, rx: float) -> None:
-        assert self.next_ns is not None and self.t0_ns is not None
         stamp = sample.stamp_ns
-        self.next_ns += self.period_ns
-        if stamp - self.next_ns > self.period_ns:  # a gap in the samples: restart the grid
-            self.next_ns = stamp + self.period_ns
-            self.stats.restart()
         cfg = self.params.config
         kappa, valid = self.kappa_at(stamp)
         out = self.ctrl.compute(sample.phi, sample.phi_dot, kappa)
@@ -176,7 +170,7 @@ class ControllerNode(Node):
         self.valid_ticks += valid
         rej_k = self.counts["kappa_rejected"]
         values = {
-            "t": (stamp - self.t0_ns) * 1e-9,
+            "t": self.grid.t(stamp),
             "x1": out.x1,
             "x2": out.x2,
             "s": out.s,

@@ -124,3 +124,15 @@ def test_pacer_runs_at_speed_and_drops_a_stall():
     assert p.wall0 == pytest.approx(9.9)  # ... the lag is dropped, not burst
     assert not p.may_step(0.51, 10.0)
     assert Pacer(speed=0.0, wall0=0.0).may_step(1e6, 0.0)  # 0: as fast as lockstep allows
+
+
+def test_control_grid_locks_to_the_sensor_and_restarts_after_a_gap():
+    from rwbr_control.control_grid import ControlGrid
+
+    g = ControlGrid(20 * MS, tol_ns=2 * MS)
+    steps = [s for s in range(0, 100 * MS, 5 * MS) if g.due(s)[0]]  # 200 Hz sensor
+    assert steps == [0, 20 * MS, 40 * MS, 60 * MS, 80 * MS]
+    assert g.due(99 * MS) == (True, False)  # 1 ms early: within the tolerance
+    assert g.due(300 * MS) == (True, True)  # a gap: step, grid restarted there
+    assert g.due(315 * MS) == (False, False) and g.due(320 * MS) == (True, False)
+    assert g.t(320 * MS) == pytest.approx(0.32)
