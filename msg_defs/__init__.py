@@ -8,6 +8,7 @@ ROS 2 install and any bag tool (rosbag2, rosbags, mcap-ros2-support) decodes wha
 from msg_defs.topics import (
     CLOCK,
     CONTROL_TELEMETRY,
+    DEFAULT_NAMESPACE,
     DIAGNOSTICS,
     GAIN_CORRECTION,
     IMU,
@@ -24,6 +25,7 @@ from msg_defs.topics import (
 __all__ = [
     "CLOCK",
     "CONTROL_TELEMETRY",
+    "DEFAULT_NAMESPACE",
     "DIAGNOSTICS",
     "GAIN_CORRECTION",
     "IMU",

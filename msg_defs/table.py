@@ -13,7 +13,8 @@ def qos_text(q: QosSpec) -> str:
 
 
 def markdown_table() -> str:
-    """The markdown table of every topic of ``msg_defs.TOPICS``."""
+    """The markdown table of every topic of ``msg_defs.TOPICS`` (names relative to the graph's
+    namespace, default ``rwbr``: ``imu`` is ``/rwbr/imu``)."""
     rows = [
         "| topic | type | rate | QoS | publisher | subscribers | content |",
         "|---|---|---|---|---|---|---|",
@@ -21,7 +22,7 @@ def markdown_table() -> str:
     for t in TOPICS:
         rate = f"{t.rate_hz:g} Hz" if t.rate_hz else "-"
         rows.append(
-            f"| `{t.name}` | `{t.type}` | {rate} | {qos_text(t.qos)} | {t.publisher} | "
+            f"| `{t.relative}` | `{t.type}` | {rate} | {qos_text(t.qos)} | {t.publisher} | "
             f"{', '.join(t.subscribers)} | {t.description} |"
         )
     return "\n".join(rows) + "\n"

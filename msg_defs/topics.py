@@ -1,5 +1,12 @@
 """Topic table of the rwbr graph (pure data, no rclpy import).
 
+Names are relative to the graph's namespace (default ``rwbr``): a node in namespace ``rwbr1``
+(``--ros-args -r __ns:=/rwbr1``) talks on ``/rwbr1/imu``, so several robots or simulations share
+a domain without cross-talk. ``TopicSpec.name`` is the full name in the default namespace (what
+bags of a default graph hold), ``relative`` what nodes subscribe to, ``in_namespace(ns)`` the full
+name in another graph. /diagnostics is global (statuses carry the namespace as hardware_id);
+/clock is global too unless ``rwbr up`` remaps it into a graph's namespace.
+
 Message types are ROS 2 type names (``pkg/msg/Type``) from common_interfaces. Where no standard
 type fits a record (controller and learner telemetry) we use ``sensor_msgs/msg/JointState`` as a
 *stamped named vector*: ``name[i]`` is the field name and ``position[i]`` its value. It is stamped,
@@ -9,6 +16,9 @@ self-describing and decodable by every bag tool; the field lists live in ``msg_d
 from __future__ import annotations
 
 from dataclasses import dataclass
+
+#: Namespace of the rwbr graph when none is given (``__ns`` / ``rwbr up --namespace`` change it).
+DEFAULT_NAMESPACE = "rwbr"
 
 
 @dataclass(frozen=True)
@@ -32,6 +42,24 @@ class TopicSpec:
     publisher: str
     subscribers: tuple[str, ...]
     description: str
+
+    @property
+    def is_global(self) -> bool:
+        """True for topics shared by every graph on a domain (/diagnostics; /clock by default)."""
+        return not self.name.startswith(f"/{DEFAULT_NAMESPACE}/")
+
+    @property
+    def relative(self) -> str:
+        """The name nodes use (``imu``), resolved in the node's namespace; global topics stay
+        absolute (``/diagnostics``)."""
+        return self.name if self.is_global else self.name[len(DEFAULT_NAMESPACE) + 2 :]
+
+    def in_namespace(self, namespace: str) -> str:
+        """The full name in graph ``namespace`` (``rwbr1`` -> ``/rwbr1/imu``)."""
+        if self.is_global:
+            return self.name
+        ns = namespace.strip("/")
+        return f"/{ns}/{self.relative}" if ns else f"/{self.relative}"
 
 
 #: Loop topics are reliable, keep-last: on loopback DDS this does not block the writer, and the

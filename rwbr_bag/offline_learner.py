@@ -76,7 +76,9 @@ def learner_config(params_file: Path | None, overrides: dict[str, Any]) -> dict[
         import yaml
 
         doc = yaml.safe_load(params_file.read_text()) or {}
-        node = doc.get(LEARNER_SCHEMA.node, doc)
+        # the node's section: ``radp_learner``, ``/**/radp_learner`` or ``/ns/radp_learner``
+        keys = [k for k in doc if str(k).rsplit("/", 1)[-1] == LEARNER_SCHEMA.node]
+        node = doc[keys[0]] if keys else doc
         values.update(_flatten(node.get("ros__parameters", node)))
     values.update(overrides)
     known = LEARNER_SCHEMA.defaults()

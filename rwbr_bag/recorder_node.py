@@ -7,6 +7,11 @@ the rclpy ``MessageInfo``). Counts received/written per topic are published on `
 at 1 Hz. SIGINT or SIGTERM stops cleanly: pending messages are drained, the last file gets its
 summary and ``metadata.yaml`` is written.
 
+Namespaces: by default the graph of the recorder's own namespace (``rwbr``, or ``__ns``) is
+recorded; ``--namespace NS`` (repeatable) records those graphs, ``--all-namespaces`` every rwbr
+graph on the domain, subscribing to each new one as it appears. Bags keep the full topic names
+(``/rwbr1/imu``); the global topics (/diagnostics, /clock) are recorded once.
+
 Run ``recorder -o DIR`` or ``python -m rwbr_bag.recorder_node -o DIR`` (``--help`` for options).
 """
 
@@ -21,7 +26,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from msg_defs import DIAGNOSTICS, TopicSpec
+from msg_defs import DEFAULT_NAMESPACE, DIAGNOSTICS, TopicSpec
 from msg_defs.qos import to_rclpy, to_yaml_dict
 from rwbr_bag.topics import select_topics
 from rwbr_bag.writer import DEFAULT_CHUNK_SIZE, DEFAULT_FLUSH_PERIOD_S, BagWriter
@@ -52,6 +57,8 @@ class RecorderOptions:
     depth: int = 1000
     diagnostics: bool = True
     drain_s: float = 2.0
+    namespaces: tuple[str, ...] = ()  # graphs to record (empty: the node's own namespace)
+    all_namespaces: bool = False  # also every rwbr graph that appears on the domain
 
 
 @dataclass
@@ -87,7 +94,7 @@ class Recorder:
     def __init__(self, node: Any, options: RecorderOptions) -> None:
         self.node = node
         self.options = options
-        self.stats = RecorderStats({t.name: TopicCounts() for t in options.topics})
+        self.stats = RecorderStats()
         self.writer = BagWriter(
             options.output,
             max_file_bytes=options.max_file_bytes,
@@ -95,18 +102,16 @@ class Recorder:
             chunk_size=options.chunk_size,
             flush_period_s=options.flush_period_s,
         )
-        self.subscriptions = []
+        self.subscriptions: list[Any] = []
+        self.namespaces: set[str] = set()
+        own = node.get_namespace().strip("/") or DEFAULT_NAMESPACE
         for spec in options.topics:
-            self.writer.add_topic(spec.name, spec.type, [to_yaml_dict(spec.qos)])
-            self.subscriptions.append(
-                node.create_subscription(
-                    _type_class(spec.type),
-                    spec.name,
-                    self._callback_for(spec.name),
-                    to_rclpy(spec.qos, depth=options.depth),
-                    raw=True,
-                )
-            )
+            if spec.is_global:
+                self._subscribe(spec, spec.name)
+        for ns in options.namespaces or (own,):
+            self.add_namespace(ns)
+        if options.all_namespaces:
+            self._scan_timer = node.create_timer(0.5, self.discover_namespaces)
         # flush often enough that flush_period_s holds even when no message arrives
         period = min(0.25, options.flush_period_s) if options.flush_period_s > 0 else 0.25
         self._flush_timer = node.create_timer(period, self.writer.flush_if_due)
@@ -116,6 +121,40 @@ class Recorder:
                 _type_class(DIAGNOSTICS.type), DIAGNOSTICS.name, to_rclpy(DIAGNOSTICS.qos)
             )
             self._diag_timer = node.create_timer(1.0, self.publish_diagnostics)
+
+    def _subscribe(self, spec: TopicSpec, name: str) -> None:
+        full = self.node.resolve_topic_name(name)  # remaps applied: the bag keeps the full name
+        if full in self.stats.topics:
+            return
+        self.stats.topics[full] = TopicCounts()
+        self.writer.add_topic(full, spec.type, [to_yaml_dict(spec.qos)])
+        self.subscriptions.append(
+            self.node.create_subscription(
+                _type_class(spec.type),
+                full,
+                self._callback_for(full),
+                to_rclpy(spec.qos, depth=self.options.depth),
+                raw=True,
+            )
+        )
+
+    def add_namespace(self, namespace: str) -> None:
+        """Record every selected topic of the graph in ``namespace``."""
+        ns = namespace.strip("/")
+        if ns in self.namespaces:
+            return
+        self.namespaces.add(ns)
+        for spec in self.options.topics:
+            if not spec.is_global:
+                self._subscribe(spec, spec.in_namespace(ns))
+
+    def discover_namespaces(self) -> None:
+        """Subscribe to the rwbr graphs that appeared on the domain since the last look."""
+        suffixes = [f"/{s.relative}" for s in self.options.topics if not s.is_global]
+        for name, _types in self.node.get_topic_names_and_types():
+            for suffix in suffixes:
+                if name.endswith(suffix) and name.count("/") == suffix.count("/") + 1:
+                    self.add_namespace(name[1 : -len(suffix)])
 
     def _callback_for(self, topic: str) -> Any:
         counts = self.stats.topics[topic]
@@ -205,6 +244,18 @@ def build_parser(parser: argparse.ArgumentParser | None = None) -> argparse.Argu
     )
     p.add_argument("--depth", type=int, default=1000, help="subscription history depth")
     p.add_argument("--no-diagnostics", action="store_true", help="do not publish /diagnostics")
+    p.add_argument(
+        "--namespace",
+        action="append",
+        default=[],
+        metavar="NS",
+        help="record the graph in namespace NS (repeatable; default: the recorder's own, rwbr)",
+    )
+    p.add_argument(
+        "--all-namespaces",
+        action="store_true",
+        help="record every rwbr graph on the domain, each new one as it appears",
+    )
     return p
 
 
@@ -219,6 +270,8 @@ def options_from_args(args: argparse.Namespace) -> RecorderOptions:
         flush_period_s=args.flush_period,
         depth=args.depth,
         diagnostics=not args.no_diagnostics,
+        namespaces=tuple(args.namespace),
+        all_namespaces=args.all_namespaces,
     )
 
 
@@ -245,10 +298,7 @@ def run(options: RecorderOptions, ros_args: Sequence[str] = ()) -> int:
     executor = SingleThreadedExecutor()
     executor.add_node(node)
     log = node.get_logger()
-    log.info(
-        f"recording {len(options.topics)} topics to {options.output}: "
-        + ", ".join(t.name for t in options.topics)
-    )
+    log.info(f"recording to {options.output}: " + ", ".join(recorder.stats.topics))
     try:
         while not stop["signal"]:
             executor.spin_once(timeout_sec=0.1)

@@ -52,16 +52,21 @@ def steady_clock() -> Any:
 
 def create_diagnostics(node: Any, period_s: float, collect: Callable[[], list[Any]]) -> Any:
     """Publish ``collect()`` (a list of DiagnosticStatus) on /diagnostics every ``period_s``
-    of wall time; the stamp is the node clock (sim time when use_sim_time)."""
+    of wall time; the stamp is the node clock (sim time when use_sim_time), each status's
+    hardware_id the node's namespace (the graph it belongs to, e.g. ``rwbr1``)."""
     from diagnostic_msgs.msg import DiagnosticArray
 
     from msg_defs.diagnostics import diagnostic_array_msg
 
     pub = node.create_publisher(DiagnosticArray, DIAGNOSTICS.name, to_rclpy(DIAGNOSTICS.qos))
+    graph = node.get_namespace().strip("/")  # /diagnostics is global: say whose status it is
 
     def tick() -> None:
         stamp = node.get_clock().now().nanoseconds
-        pub.publish(diagnostic_array_msg(stamp, collect()))
+        statuses = collect()
+        for st in statuses:
+            st.hardware_id = graph
+        pub.publish(diagnostic_array_msg(stamp, statuses))
 
     return node.create_timer(period_s, tick, clock=steady_clock())
 

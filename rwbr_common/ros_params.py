@@ -79,6 +79,11 @@ class NodeSchema:
             out[name] = sc.default
         return out
 
+    @property
+    def yaml_key(self) -> str:
+        """The params-file key of this node in any namespace."""
+        return f"/**/{self.node}"
+
     def description(self, key: str) -> str:
         """What parameter ``key`` is (a scalar's text, or the dataclass it is a field of)."""
         sc = self.scalars.get(key)
@@ -127,7 +132,8 @@ class NodeSchema:
         return to_type(key_text, v, type(default))
 
     def yaml_text(self, header: str = "") -> str:
-        """Standard ROS 2 params YAML (``node: {ros__parameters: {...}}``) of the defaults.
+        """Standard ROS 2 params YAML (``/**/node: {ros__parameters: {...}}``) of the defaults;
+        the key ``/**/node`` matches the node in any namespace (graph).
 
         Infinities are written ``inf``/``-inf``, which rcl's parser reads as doubles (it has no
         ``.inf``) and :mod:`rwbr_common.values` reads back as well.
@@ -141,7 +147,7 @@ class NodeSchema:
             for p in path:
                 node = node.setdefault(p, {})
             node[last] = list(v) if isinstance(v, tuple) else v
-        text = yaml.safe_dump({self.node: {"ros__parameters": params}}, sort_keys=False)
+        text = yaml.safe_dump({self.yaml_key: {"ros__parameters": params}}, sort_keys=False)
         return header + re.sub(r"(?<=[\s\[,])(-?)\.inf\b", r"\1inf", text)
 
 

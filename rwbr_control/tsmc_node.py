@@ -30,7 +30,7 @@ from geometry_msgs.msg import Vector3Stamped
 from rclpy.node import Node
 from sensor_msgs.msg import Imu, JointState
 
-from msg_defs import CONTROL_TELEMETRY, GAIN_CORRECTION, IMU, WHEEL_EFFORT_CMD
+from msg_defs import CONTROL_TELEMETRY, DEFAULT_NAMESPACE, GAIN_CORRECTION, IMU, WHEEL_EFFORT_CMD
 from msg_defs.conversions import (
     RejectedMessage,
     RollSample,
@@ -59,6 +59,7 @@ class ControllerNode(Node):
     """Thin adapter around :class:`Tsmc`."""
 
     def __init__(self, node_name: str = "tsmc_controller", **kwargs: Any) -> None:
+        kwargs.setdefault("namespace", DEFAULT_NAMESPACE)
         super().__init__(node_name, **kwargs)
         self.params = BoundParams(self, CONTROLLER_SCHEMA, self._on_params, frozen=FROZEN)
         cfg = self.params.config
@@ -77,14 +78,14 @@ class ControllerNode(Node):
         self.valid_ticks = 0
         self.stats = LoopStats(self.period_s)
         self.pub_cmd = self.create_publisher(
-            JointState, WHEEL_EFFORT_CMD.name, to_rclpy(WHEEL_EFFORT_CMD.qos)
+            JointState, WHEEL_EFFORT_CMD.relative, to_rclpy(WHEEL_EFFORT_CMD.qos)
         )
         self.pub_tel = self.create_publisher(
-            JointState, CONTROL_TELEMETRY.name, to_rclpy(CONTROL_TELEMETRY.qos)
+            JointState, CONTROL_TELEMETRY.relative, to_rclpy(CONTROL_TELEMETRY.qos)
         )
-        self.create_subscription(Imu, IMU.name, self._on_imu, to_rclpy(IMU.qos))
+        self.create_subscription(Imu, IMU.relative, self._on_imu, to_rclpy(IMU.qos))
         self.create_subscription(
-            Vector3Stamped, GAIN_CORRECTION.name, self._on_kappa, to_rclpy(GAIN_CORRECTION.qos)
+            Vector3Stamped, GAIN_CORRECTION.relative, self._on_kappa, to_rclpy(GAIN_CORRECTION.qos)
         )
         self.watchdog = self.create_timer(self.period_s, self._watchdog)
         create_diagnostics(self, 1.0 / cfg["diagnostics_hz"], self._diagnostics)

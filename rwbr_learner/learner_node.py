@@ -26,7 +26,7 @@ from geometry_msgs.msg import Vector3Stamped
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
 
-from msg_defs import CONTROL_TELEMETRY, GAIN_CORRECTION, LEARNER_TELEMETRY
+from msg_defs import CONTROL_TELEMETRY, DEFAULT_NAMESPACE, GAIN_CORRECTION, LEARNER_TELEMETRY
 from msg_defs.conversions import (
     RejectedMessage,
     kappa_msg,
@@ -53,6 +53,7 @@ class LearnerNode(Node):
     """Thin adapter around a :class:`Learner` core."""
 
     def __init__(self, node_name: str = "radp_learner", **kwargs: Any) -> None:
+        kwargs.setdefault("namespace", DEFAULT_NAMESPACE)
         super().__init__(node_name, **kwargs)
         self.params = BoundParams(self, LEARNER_SCHEMA, self._on_params, frozen=FROZEN)
         cfg = self.params.config
@@ -67,14 +68,14 @@ class LearnerNode(Node):
         self._last_kappa: Vector3Stamped | None = None
         self._load_weights()
         self.pub_kappa = self.create_publisher(
-            Vector3Stamped, GAIN_CORRECTION.name, to_rclpy(GAIN_CORRECTION.qos)
+            Vector3Stamped, GAIN_CORRECTION.relative, to_rclpy(GAIN_CORRECTION.qos)
         )
         self.pub_tel = self.create_publisher(
-            JointState, LEARNER_TELEMETRY.name, to_rclpy(LEARNER_TELEMETRY.qos)
+            JointState, LEARNER_TELEMETRY.relative, to_rclpy(LEARNER_TELEMETRY.qos)
         )
         self.create_subscription(
             JointState,
-            CONTROL_TELEMETRY.name,
+            CONTROL_TELEMETRY.relative,
             self._on_telemetry,
             to_rclpy(CONTROL_TELEMETRY.qos),
         )

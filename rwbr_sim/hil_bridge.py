@@ -21,7 +21,7 @@ from typing import Any
 from rclpy.node import Node
 from sensor_msgs.msg import Imu, JointState
 
-from msg_defs import IMU, WHEEL_EFFORT_CMD, WHEEL_STATE
+from msg_defs import DEFAULT_NAMESPACE, IMU, WHEEL_EFFORT_CMD, WHEEL_STATE
 from msg_defs.conversions import RejectedMessage, effort_from_msg, imu_msg, wheel_state_msg
 from msg_defs.diagnostics import OK, WARN, status_msg
 from msg_defs.qos import to_rclpy
@@ -42,6 +42,7 @@ class HilBridge(Node):
     """UDP <-> ROS adapter."""
 
     def __init__(self, **kwargs: Any) -> None:
+        kwargs.setdefault("namespace", DEFAULT_NAMESPACE)
         super().__init__("hil_bridge", **kwargs)
         self.params = BoundParams(self, HIL_SCHEMA, None, frozen=tuple(HIL_SCHEMA.scalars))
         cfg = self.params.config
@@ -55,12 +56,12 @@ class HilBridge(Node):
         self.sock.bind((cfg["listen_host"], cfg["listen_port"]))
         self.sock.settimeout(0.1)
         self.robot = (cfg["robot_host"], cfg["robot_port"])
-        self.pub_imu = self.create_publisher(Imu, IMU.name, to_rclpy(IMU.qos))
+        self.pub_imu = self.create_publisher(Imu, IMU.relative, to_rclpy(IMU.qos))
         self.pub_wheel = self.create_publisher(
-            JointState, WHEEL_STATE.name, to_rclpy(WHEEL_STATE.qos)
+            JointState, WHEEL_STATE.relative, to_rclpy(WHEEL_STATE.qos)
         )
         self.create_subscription(
-            JointState, WHEEL_EFFORT_CMD.name, self._on_cmd, to_rclpy(WHEEL_EFFORT_CMD.qos)
+            JointState, WHEEL_EFFORT_CMD.relative, self._on_cmd, to_rclpy(WHEEL_EFFORT_CMD.qos)
         )
         create_diagnostics(self, 1.0 / cfg["diagnostics_hz"], self._diagnostics)
         self._stop = threading.Event()

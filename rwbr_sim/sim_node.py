@@ -34,7 +34,15 @@ from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import Imu, JointState
 
-from msg_defs import CLOCK, GAIN_CORRECTION, IMU, SIM_TELEMETRY, WHEEL_EFFORT_CMD, WHEEL_STATE
+from msg_defs import (
+    CLOCK,
+    DEFAULT_NAMESPACE,
+    GAIN_CORRECTION,
+    IMU,
+    SIM_TELEMETRY,
+    WHEEL_EFFORT_CMD,
+    WHEEL_STATE,
+)
 from msg_defs.conversions import (
     RejectedMessage,
     effort_from_msg,
@@ -75,7 +83,7 @@ class SimNode(Node):
     """Thin adapter around :class:`RwbrPlant`."""
 
     def __init__(self) -> None:
-        super().__init__("plant_sim")
+        super().__init__("plant_sim", namespace=DEFAULT_NAMESPACE)
         self.params = BoundParams(self, SIM_SCHEMA, self._on_params, frozen=FROZEN)
         cfg = self.params.config
         self.step_ns = round(1e9 / cfg["rate_hz"])
@@ -118,23 +126,25 @@ class SimNode(Node):
         self._stamp_ns = 0
 
         qos = to_rclpy(IMU.qos)
-        self.pub_imu = self.create_publisher(Imu, IMU.name, qos)
+        self.pub_imu = self.create_publisher(Imu, IMU.relative, qos)
         self.pub_wheel = self.create_publisher(
-            JointState, WHEEL_STATE.name, to_rclpy(WHEEL_STATE.qos)
+            JointState, WHEEL_STATE.relative, to_rclpy(WHEEL_STATE.qos)
         )
         self.pub_tel = self.create_publisher(
-            JointState, SIM_TELEMETRY.name, to_rclpy(SIM_TELEMETRY.qos)
+            JointState, SIM_TELEMETRY.relative, to_rclpy(SIM_TELEMETRY.qos)
         )
         self.pub_clock = (
-            self.create_publisher(Clock, CLOCK.name, to_rclpy(CLOCK.qos)) if self.sim_time else None
+            self.create_publisher(Clock, CLOCK.relative, to_rclpy(CLOCK.qos))
+            if self.sim_time
+            else None
         )
         self.create_subscription(
-            JointState, WHEEL_EFFORT_CMD.name, self._on_cmd, to_rclpy(WHEEL_EFFORT_CMD.qos)
+            JointState, WHEEL_EFFORT_CMD.relative, self._on_cmd, to_rclpy(WHEEL_EFFORT_CMD.qos)
         )
         if self.learn_ns > 0:
             self.create_subscription(
                 Vector3Stamped,
-                GAIN_CORRECTION.name,
+                GAIN_CORRECTION.relative,
                 self._on_kappa,
                 to_rclpy(GAIN_CORRECTION.qos),
             )

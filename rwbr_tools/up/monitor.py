@@ -8,13 +8,21 @@ import os
 import time
 from typing import Any
 
-from msg_defs import CONTROL_TELEMETRY, DIAGNOSTICS, LEARNER_TELEMETRY, SIM_TELEMETRY
+from msg_defs import (
+    CONTROL_TELEMETRY,
+    DEFAULT_NAMESPACE,
+    DIAGNOSTICS,
+    LEARNER_TELEMETRY,
+    SIM_TELEMETRY,
+)
 
 
 class Monitor:
     """An rclpy node in this process that follows sim, control and learner telemetry."""
 
-    def __init__(self, domain_id: int | None, env: dict[str, str]) -> None:
+    def __init__(
+        self, domain_id: int | None, env: dict[str, str], namespace: str = DEFAULT_NAMESPACE
+    ) -> None:
         import rclpy
         from diagnostic_msgs.msg import DiagnosticArray
         from rclpy.context import Context
@@ -28,7 +36,10 @@ class Monitor:
         self.context = Context()
         kw = {"domain_id": domain_id} if domain_id is not None else {}
         rclpy.init(context=self.context, signal_handler_options=SignalHandlerOptions.NO, **kw)
-        self.node = rclpy.create_node(f"rwbr_up_monitor_{os.getpid()}", context=self.context)
+        self.namespace = namespace.strip("/")
+        self.node = rclpy.create_node(
+            f"rwbr_up_monitor_{os.getpid()}", namespace=self.namespace, context=self.context
+        )
         from rclpy.executors import SingleThreadedExecutor
 
         self.executor = SingleThreadedExecutor(context=self.context)
@@ -40,11 +51,11 @@ class Monitor:
         self.diag: dict[str, dict[str, str]] = {}
         self.sim_first_wall: float | None = None
         n = self.node
-        n.create_subscription(JointState, SIM_TELEMETRY.name, self._on_sim, 100)
+        n.create_subscription(JointState, SIM_TELEMETRY.relative, self._on_sim, 100)
         n.create_subscription(
-            JointState, CONTROL_TELEMETRY.name, self._on_ctrl, to_rclpy(CONTROL_TELEMETRY.qos)
+            JointState, CONTROL_TELEMETRY.relative, self._on_ctrl, to_rclpy(CONTROL_TELEMETRY.qos)
         )
-        n.create_subscription(JointState, LEARNER_TELEMETRY.name, self._on_learner, 10)
+        n.create_subscription(JointState, LEARNER_TELEMETRY.relative, self._on_learner, 10)
         n.create_subscription(DiagnosticArray, DIAGNOSTICS.name, self._on_diag, 50)
 
     @staticmethod
@@ -66,6 +77,8 @@ class Monitor:
 
     def _on_diag(self, msg: Any) -> None:
         for st in msg.status:
+            if st.hardware_id != self.namespace:  # another graph on this domain
+                continue
             self.diag[st.name] = {kv.key: kv.value for kv in st.values}
 
     def spin(self, seconds: float) -> None:

@@ -3,11 +3,13 @@
 from __future__ import annotations
 
 import math
+import re
 import sys
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from msg_defs import CLOCK, DEFAULT_NAMESPACE
 from rwbr_common.ros_params import ros_args
 from rwbr_control.modes import MODES
 
@@ -20,6 +22,7 @@ MODULES = {
 }
 #: nodes ``--restart`` may bring back after they die
 RESTARTABLE = ("radp_learner",)
+_NS = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
 
 
 @dataclass
@@ -43,6 +46,7 @@ class UpOptions:
     params_files: list[Path] = field(default_factory=list)
     extra: dict[str, dict[str, Any]] = field(default_factory=dict)  # node -> {param: value}
     start_timeout: float = 30.0
+    namespace: str = DEFAULT_NAMESPACE  # the graph's namespace: its topics are /NS/...
     restart: tuple[str, ...] = ()  # nodes to bring back when they die (RESTARTABLE)
     save_period: float = 2.0  # s: the learner saves its weights this often (for --restart)
 
@@ -57,6 +61,11 @@ class UpOptions:
             raise ValueError(f"rt_priority must be in 0..99, got {self.rt_priority!r}")
         if not (self.save_period > 0 and math.isfinite(self.save_period)):
             raise ValueError(f"save_period must be > 0, got {self.save_period!r}")
+        if not _NS.fullmatch(self.namespace):
+            raise ValueError(
+                f"namespace must be a ROS name (letters, digits, _; not starting with a digit), "
+                f"got {self.namespace!r}"
+            )
         bad = [n for n in self.restart if n not in RESTARTABLE]
         if bad:
             raise ValueError(f"--restart takes {RESTARTABLE}, got {bad}")
@@ -109,9 +118,19 @@ def node_params(opts: UpOptions, log_dir: Path) -> dict[str, dict[str, Any]]:
     return out
 
 
-def node_argv(name: str, params: dict[str, Any], params_files: list[Path]) -> list[str]:
-    """``python -m <module> --ros-args [--params-file F ...] -p k:=v ...`` for node ``name``."""
-    argv = [sys.executable, "-m", MODULES[name], "--ros-args"]
-    for f in params_files:
+def graph_remaps(opts: UpOptions) -> list[str]:
+    """``-r`` arguments that put a node into the graph's namespace; a graph outside the default
+    namespace on sim time gets its own /NS/clock, so graphs on one domain keep their own time."""
+    out = ["-r", f"__ns:=/{opts.namespace}"]
+    if opts.namespace != DEFAULT_NAMESPACE and opts.on_sim_time:
+        out += ["-r", f"{CLOCK.name}:=/{opts.namespace}{CLOCK.name}"]
+    return out
+
+
+def node_argv(name: str, params: dict[str, Any], opts: UpOptions) -> list[str]:
+    """``python -m <module> --ros-args -r ... [--params-file F ...] -p k:=v ...`` for node
+    ``name`` of the graph of ``opts``."""
+    argv = [sys.executable, "-m", MODULES[name], "--ros-args", *graph_remaps(opts)]
+    for f in opts.params_files:
         argv += ["--params-file", str(f)]
     return argv + ros_args(params)

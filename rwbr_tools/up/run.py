@@ -29,7 +29,7 @@ from typing import Any, TextIO
 
 from msg_defs import CONTROL_TELEMETRY, GAIN_CORRECTION, IMU
 from rwbr_tools.up.monitor import Monitor
-from rwbr_tools.up.options import MODULES, UpOptions, node_argv, node_params
+from rwbr_tools.up.options import MODULES, UpOptions, graph_remaps, node_argv, node_params
 from rwbr_tools.up.processes import (
     Death,
     Proc,
@@ -58,10 +58,11 @@ def _launcher(opts: UpOptions, env: dict[str, str], log_dir: Path) -> Any:
     def start(name: str) -> Proc:
         if name == "recorder":
             argv = [sys.executable, "-m", MODULES["recorder"], "--output", str(opts.record)]
+            argv += ["--ros-args", *graph_remaps(opts)]
             if opts.on_sim_time:
-                argv += ["--ros-args", "-p", "use_sim_time:=true"]
+                argv += ["-p", "use_sim_time:=true"]
         else:
-            argv = node_argv(name, params[name], opts.params_files)
+            argv = node_argv(name, params[name], opts)
         return start_proc(name, argv, env, log_dir)
 
     return start
@@ -71,12 +72,12 @@ def _graph_ready(mon: Monitor, sup: Supervisor) -> bool:
     for name, p in sup.procs.items():
         if p.popen.poll() is not None:
             raise RuntimeError(f"{name} exited early:\n{p.log.read_text()[-2000:]}")
-    n = mon.node
+    n, ns = mon.node, mon.namespace
     return (
-        n.count_publishers(CONTROL_TELEMETRY.name) >= 1
-        and n.count_subscribers(CONTROL_TELEMETRY.name) >= 2
-        and n.count_publishers(GAIN_CORRECTION.name) >= 1
-        and n.count_subscribers(IMU.name) >= 1
+        n.count_publishers(CONTROL_TELEMETRY.in_namespace(ns)) >= 1
+        and n.count_subscribers(CONTROL_TELEMETRY.in_namespace(ns)) >= 2
+        and n.count_publishers(GAIN_CORRECTION.in_namespace(ns)) >= 1
+        and n.count_subscribers(IMU.in_namespace(ns)) >= 1
     )
 
 
@@ -100,7 +101,7 @@ def run_up(opts: UpOptions, out: TextIO = sys.stderr) -> dict[str, Any]:
     env = ros_environment(opts.domain_id, log_dir)
     sup = Supervisor(_launcher(opts, env, log_dir), restart=opts.restart)
     domain = opts.domain_id if opts.domain_id is not None else env.get("ROS_DOMAIN_ID")
-    mon = Monitor(int(domain) if domain is not None else None, env)
+    mon = Monitor(int(domain) if domain is not None else None, env, opts.namespace)
     summary: dict[str, Any] = {}
     events: list[dict[str, Any]] = []
     start = time.monotonic()

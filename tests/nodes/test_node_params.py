@@ -124,7 +124,7 @@ def test_params_file_is_read(context, tmp_path):
     f.write_text(
         yaml.safe_dump(
             {
-                "tsmc_controller": {
+                "/**/tsmc_controller": {
                     "ros__parameters": {
                         "mode": "tsmc",
                         "gains": {"alpha0": 4},
@@ -146,7 +146,7 @@ def test_params_file_is_read(context, tmp_path):
 def test_bad_params_file_refuses_to_start(context, tmp_path):
     f = tmp_path / "p.yaml"
     f.write_text(
-        yaml.safe_dump({"tsmc_controller": {"ros__parameters": {"gains": {"beta1": -2.0}}}})
+        yaml.safe_dump({"/**/tsmc_controller": {"ros__parameters": {"gains": {"beta1": -2.0}}}})
     )
     with pytest.raises(ValueError, match="beta1"):
         controller(context(["prog", "--ros-args", "--params-file", str(f)]))
@@ -200,7 +200,7 @@ def test_schema_defaults_are_the_dataclass_defaults_and_config_files_match():
             f"config/{schema.node}.yaml is stale: python -m rwbr_tools.node_config "
             "--write-config config"
         )
-        flat = _flatten(yaml.safe_load(text)[schema.node]["ros__parameters"])
+        flat = _flatten(yaml.safe_load(text)[schema.yaml_key]["ros__parameters"])
         assert schema.build(flat) == schema.build({})  # the file holds exactly the defaults
 
 
