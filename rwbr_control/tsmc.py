@@ -22,14 +22,13 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from rwbr_sim.elementwise import SCALAR, Num, Ops
 from rwbr_sim.params import NOMINAL_PARAMS, RwbrParams
 
 
-def odd_pow(x: float, q: int, p: int) -> float:
-    """Real odd root power x^(q/p) = sign(x) |x|^(q/p) for odd q, p."""
-    if x == 0.0:
-        return 0.0
-    return math.copysign(abs(x) ** (q / p), x)
+def odd_pow(x: Num, q: int, p: int, ops: Ops = SCALAR) -> Num:
+    """Real odd root power x^(q/p) = sign(x) |x|^(q/p) for odd q, p (floats or arrays)."""
+    return ops.copysign(abs(x) ** (q / p), x)
 
 
 @dataclass(frozen=True)
@@ -138,18 +137,40 @@ class Tsmc:
         if not self.bounds.contains(kappa):
             self.kappa_clamped += 1
             kappa = self.bounds.clamp(kappa)
-        x1 = phi - phi_d
-        x2 = phi_dot - phi_d_dot
-        r0 = g.q0 / g.p0
-        s = x2 + g.alpha0 * x1 + g.beta0 * odd_pow(x1, g.q0, g.p0)
-        # d/dt x1^(q0/p0), singular at x1 = 0: |x1| is floored (see module docstring).
-        dpow = r0 * max(abs(x1), g.x1_floor) ** (r0 - 1.0) * x2
-        u_eq = -(g.alpha0 * x2 + g.beta0 * dpow)
-        z2 = odd_pow(s, g.q1, g.p1)
-        u_tsmc = u_eq - (g.alpha1 * s + g.beta1 * z2)
-        u_adp = -(kappa[0] * s + kappa[1] * z2)
-        u = u_tsmc + u_adp
-        n = self.nominal
-        # eq. 4 inverted consistently with eq. 3 (nominal parameters), see module docstring.
-        tau = n.M * n.g * math.sin(phi) - (n.J - n.I2) * (u + phi_d_ddot)
+        x1, x2, s, z2, u_eq, u_tsmc, u_adp, u, tau = tsmc_law(
+            phi, phi_dot, kappa, g, self.nominal, SCALAR, phi_d, phi_d_dot, phi_d_ddot
+        )
         return ControlOutput(x1, x2, s, s, z2, u_eq, u_tsmc, u_adp, u, tau, kappa)
+
+
+def tsmc_law(
+    phi: Num,
+    phi_dot: Num,
+    kappa: tuple[Num, Num],
+    g: TsmcGains,
+    n: RwbrParams,
+    ops: Ops,
+    phi_d: Num = 0.0,
+    phi_d_dot: Num = 0.0,
+    phi_d_ddot: Num = 0.0,
+) -> tuple[Num, Num, Num, Num, Num, Num, Num, Num, Num]:
+    """Eqs. 4, 5 and 9 for a kappa inside K: (x1, x2, s, zeta2, u_eq, u_tsmc, u_adp, u, tau).
+
+    The one implementation of the control law: :meth:`Tsmc.compute` calls it with floats and
+    ``ops=SCALAR``, :class:`rwbr_control.batch_tsmc.BatchTsmc` with arrays (one entry per plant)
+    and ``ops=ARRAY``. ``n`` holds the nominal parameters of eq. 4's feedback transformation.
+    """
+    x1 = phi - phi_d
+    x2 = phi_dot - phi_d_dot
+    r0 = g.q0 / g.p0
+    s = x2 + g.alpha0 * x1 + g.beta0 * odd_pow(x1, g.q0, g.p0, ops)
+    # d/dt x1^(q0/p0), singular at x1 = 0: |x1| is floored (see module docstring).
+    dpow = r0 * ops.maximum(abs(x1), g.x1_floor) ** (r0 - 1.0) * x2
+    u_eq = -(g.alpha0 * x2 + g.beta0 * dpow)
+    z2 = odd_pow(s, g.q1, g.p1, ops)
+    u_tsmc = u_eq - (g.alpha1 * s + g.beta1 * z2)
+    u_adp = -(kappa[0] * s + kappa[1] * z2)
+    u = u_tsmc + u_adp
+    # eq. 4 inverted consistently with eq. 3 (nominal parameters), see module docstring.
+    tau = n.M * n.g * ops.sin(phi) - (n.J - n.I2) * (u + phi_d_ddot)
+    return x1, x2, s, z2, u_eq, u_tsmc, u_adp, u, tau

@@ -48,18 +48,30 @@ class Disturbance:
         if self.noise_std < 0.0 or self.noise_dt <= 0.0:
             raise ValueError("noise_std must be >= 0 and noise_dt > 0")
 
-    def _noise_at(self, t: np.ndarray) -> np.ndarray:
+    def noise_index(self, t: np.ndarray) -> np.ndarray:
+        """Index of the noise sample that holds at times ``t`` (one sample per ``noise_dt``)."""
         idx = np.floor(np.asarray(t) / self.noise_dt).astype(np.int64)
-        idx = np.clip(idx, 0, None)
-        need = int(idx.max()) + 1 if idx.size else 0
+        return np.clip(idx, 0, None)
+
+    def unit_noise(self, need: int) -> np.ndarray:
+        """At least ``need`` samples of this seed's unit white noise stream (cached, grown
+        deterministically: the first samples never change)."""
         noise = self._noise
         if noise is None or noise.size < need:
             n = max(need, 1 << 14)
             if noise is not None:
                 n = max(n, 2 * noise.size)
-            # One stream per seed, grown deterministically: the first samples never change.
-            noise = np.random.default_rng(self.seed).normal(0.0, 1.0, n)
+            noise = self.noise_stream(n)
             object.__setattr__(self, "_noise", noise)
+        return noise
+
+    def noise_stream(self, n: int) -> np.ndarray:
+        """The first ``n`` samples of this seed's unit white noise stream (not cached)."""
+        return np.random.default_rng(self.seed).normal(0.0, 1.0, n)
+
+    def _noise_at(self, t: np.ndarray) -> np.ndarray:
+        idx = self.noise_index(t)
+        noise = self.unit_noise(int(idx.max()) + 1 if idx.size else 0)
         return self.noise_std * noise[idx]
 
     def d1(self, t: np.ndarray) -> np.ndarray:

@@ -17,11 +17,14 @@ motor: the torque available in the direction that spins the wheel up falls linea
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
 from rwbr_sim.disturbance import Disturbance
+from rwbr_sim.elementwise import SCALAR, Num, Ops
 from rwbr_sim.params import TRUE_PARAMS, RwbrParams
 
 
@@ -46,17 +49,22 @@ class ActuatorLimits:
         if not (self.max_torque > 0.0 and self.max_wheel_speed > 0.0):
             raise ValueError("actuator limits must be > 0 (use inf to switch a limit off)")
 
-    def apply(self, tau: float, theta_dot: float) -> float:
-        """Torque the motor can deliver for command ``tau`` at wheel speed ``theta_dot``."""
-        tau = max(-self.max_torque, min(self.max_torque, tau))
+    @property
+    def off(self) -> bool:
+        """True if both limits are off: the motor delivers every command as is."""
+        return math.isinf(self.max_torque) and math.isinf(self.max_wheel_speed)
+
+    def apply(self, tau: Num, theta_dot: Num, ops: Ops = SCALAR) -> Num:
+        """Torque the motor can deliver for command ``tau`` at wheel speed ``theta_dot``
+        (floats with ``ops=SCALAR``, arrays with ``ops=ARRAY``)."""
+        tau = ops.maximum(-self.max_torque, ops.minimum(self.max_torque, tau))
         if math.isinf(self.max_wheel_speed):
             return tau
         # Speed-dependent limit in the direction that spins the wheel up (back-EMF).
-        headroom = max(0.0, 1.0 - abs(theta_dot) / self.max_wheel_speed)
-        if tau * theta_dot > 0.0:
-            cap = self.max_torque if math.isfinite(self.max_torque) else abs(tau)
-            tau = math.copysign(min(abs(tau), cap * headroom), tau)
-        return tau
+        headroom = ops.maximum(0.0, 1.0 - abs(theta_dot) / self.max_wheel_speed)
+        cap = self.max_torque if math.isfinite(self.max_torque) else abs(tau)
+        limited = ops.copysign(ops.minimum(abs(tau), cap * headroom), tau)
+        return ops.where(tau * theta_dot > 0.0, limited, tau)
 
 
 @dataclass
@@ -118,64 +126,32 @@ class RwbrPlant:
             raise ValueError(f"torque command must be finite, got {tau_cmd!r}")
         if not dt > 0.0:
             raise ValueError(f"dt must be > 0, got {dt!r}")
-        n = max(1, math.ceil(dt / self.max_step - 1e-9))
-        h = dt / n
+        n, h = substeps(dt, self.max_step)
         t0 = self.t
         # Disturbances at every RK4 stage time (t, t + h/2, t + h), vectorised once per interval.
-        ts = t0 + 0.5 * h * np.arange(2 * n + 1)
+        ts = stage_times(t0, n, h)
         dist = self.disturbance
         d2_arr = dist.d2(ts)
         dd = (dist.d1(ts) - d2_arr).tolist()
-        d2s = d2_arr.tolist()
         p = self.params
-        jm = p.J - p.I2
-        mg = p.M * p.g
-        inv_i2 = 1.0 / p.I2
-        q1, q2 = self.q_diag
-        phi, phid, th, thd = self._s
-        sin = math.sin
-        cost = 0.0
-        prev_c = q1 * phi * phi + q2 * phid * phid
-        tau = tau_cmd
-        peak_w = self.peak_wheel_speed
-        for k in range(n):
-            tau = self.limits.apply(tau_cmd, thd)
-            da, db, dc = dd[2 * k], dd[2 * k + 1], dd[2 * k + 2]
-            ea, eb, ec = d2s[2 * k], d2s[2 * k + 1], d2s[2 * k + 2]
-            # stage 1
-            a1 = (mg * sin(phi) - tau + da) / jm
-            w1 = (tau + ea) * inv_i2 - a1
-            # stage 2
-            p2 = phi + 0.5 * h * phid
-            v2 = phid + 0.5 * h * a1
-            a2 = (mg * sin(p2) - tau + db) / jm
-            w2 = (tau + eb) * inv_i2 - a2
-            # stage 3
-            p3 = phi + 0.5 * h * v2
-            v3 = phid + 0.5 * h * a2
-            a3 = (mg * sin(p3) - tau + db) / jm
-            w3 = (tau + eb) * inv_i2 - a3
-            # stage 4
-            p4 = phi + h * v3
-            v4 = phid + h * a3
-            a4 = (mg * sin(p4) - tau + dc) / jm
-            w4 = (tau + ec) * inv_i2 - a4
-            phi += h / 6.0 * (phid + 2.0 * v2 + 2.0 * v3 + v4)
-            phid += h / 6.0 * (a1 + 2.0 * a2 + 2.0 * a3 + a4)
-            th += (
-                h
-                / 6.0
-                * (thd + 2.0 * (thd + 0.5 * h * w1) + 2.0 * (thd + 0.5 * h * w2) + (thd + h * w3))
-            )
-            thd += h / 6.0 * (w1 + 2.0 * w2 + 2.0 * w3 + w4)
-            c = q1 * phi * phi + q2 * phid * phid
-            cost += 0.5 * h * (prev_c + c)
-            prev_c = c
-            if abs(thd) > peak_w:
-                peak_w = abs(thd)
-            if abs(phi) > self.fall_angle:
-                self.fell = True
-        self._s = [phi, phid, th, thd]
+        coeffs = (p.M * p.g, p.J - p.I2, 1.0 / p.I2)
+        s, tau, cost, peak_w, fell = rk4_hold(
+            self._s,
+            tau_cmd,
+            dd,
+            d2_arr.tolist(),
+            n,
+            h,
+            coeffs,
+            self.q_diag,
+            self.fall_angle,
+            self.limits,
+            self.peak_wheel_speed,
+            self.fell,
+            SCALAR,
+        )
+        self._s = list(s)
+        self.fell = fell
         self.t = t0 + dt
         self.peak_wheel_speed = peak_w
         self.peak_tau = max(self.peak_tau, abs(tau))
@@ -188,3 +164,86 @@ def astuple_state(s: PlantState) -> tuple[float, float, float, float]:
     if not all(math.isfinite(v) for v in vals):
         raise ValueError(f"plant state must be finite, got {vals}")
     return vals
+
+
+def substeps(dt: float, max_step: float) -> tuple[int, float]:
+    """Number and length of the RK4 steps that cover a held interval ``dt``."""
+    n = max(1, math.ceil(dt / max_step - 1e-9))
+    return n, dt / n
+
+
+def stage_times(t0: float, n: int, h: float) -> np.ndarray:
+    """The 2n + 1 RK4 stage times t0 + i h/2 of one held interval (where d1, d2 are sampled)."""
+    return t0 + 0.5 * h * np.arange(2 * n + 1)
+
+
+def rk4_hold(
+    state: Sequence[Num],
+    tau_cmd: Num,
+    dd: Sequence[Num],
+    d2: Sequence[Num],
+    n: int,
+    h: float,
+    coeffs: tuple[Num, Num, Num],
+    q_diag: tuple[float, float],
+    fall_angle: float,
+    limits: ActuatorLimits,
+    peak_w: Num,
+    fell: Any,
+    ops: Ops,
+) -> tuple[tuple[Num, Num, Num, Num], Num, Num, Num, Any]:
+    """Eq. 1 under a torque command held for ``n`` RK4 steps of ``h`` (the zero-order hold).
+
+    The one implementation of the plant's integration: :class:`RwbrPlant` calls it with floats
+    and ``ops=SCALAR``, :class:`rwbr_sim.batch_plant.BatchPlant` with arrays (one entry per plant)
+    and ``ops=ARRAY``. ``state`` is (phi, phi_dot, theta, theta_dot); ``dd[i]`` = d1 - d2 and
+    ``d2[i]`` at the stage time t0 + i h/2, i = 0..2n; ``coeffs`` = (M g, J - I2, 1 / I2) of the
+    true plant. Returns the new state, the last applied torque, the integral of X^T Q X over the
+    interval (trapezoid on the RK4 steps), the running peak |theta_dot| and the fall flag (set
+    once |phi| passes ``fall_angle`` at any step; the interval is still completed).
+    """
+    mg, jm, inv_i2 = coeffs
+    q1, q2 = q_diag
+    sin, maximum = ops.sin, ops.maximum
+    phi, phid, th, thd = state
+    cost = 0.0
+    prev_c = q1 * phi * phi + q2 * phid * phid
+    tau = tau_cmd
+    limited = not limits.off
+    for k in range(n):
+        if limited:
+            tau = limits.apply(tau_cmd, thd, ops)
+        da, db, dc = dd[2 * k], dd[2 * k + 1], dd[2 * k + 2]
+        ea, eb, ec = d2[2 * k], d2[2 * k + 1], d2[2 * k + 2]
+        # stage 1
+        a1 = (mg * sin(phi) - tau + da) / jm
+        w1 = (tau + ea) * inv_i2 - a1
+        # stage 2
+        p2 = phi + 0.5 * h * phid
+        v2 = phid + 0.5 * h * a1
+        a2 = (mg * sin(p2) - tau + db) / jm
+        w2 = (tau + eb) * inv_i2 - a2
+        # stage 3
+        p3 = phi + 0.5 * h * v2
+        v3 = phid + 0.5 * h * a2
+        a3 = (mg * sin(p3) - tau + db) / jm
+        w3 = (tau + eb) * inv_i2 - a3
+        # stage 4
+        p4 = phi + h * v3
+        v4 = phid + h * a3
+        a4 = (mg * sin(p4) - tau + dc) / jm
+        w4 = (tau + ec) * inv_i2 - a4
+        phi = phi + h / 6.0 * (phid + 2.0 * v2 + 2.0 * v3 + v4)
+        phid = phid + h / 6.0 * (a1 + 2.0 * a2 + 2.0 * a3 + a4)
+        th = th + (
+            h
+            / 6.0
+            * (thd + 2.0 * (thd + 0.5 * h * w1) + 2.0 * (thd + 0.5 * h * w2) + (thd + h * w3))
+        )
+        thd = thd + h / 6.0 * (w1 + 2.0 * w2 + 2.0 * w3 + w4)
+        c = q1 * phi * phi + q2 * phid * phid
+        cost = cost + 0.5 * h * (prev_c + c)
+        prev_c = c
+        peak_w = maximum(peak_w, abs(thd))
+        fell = fell | (abs(phi) > fall_angle)
+    return (phi, phid, th, thd), tau, cost, peak_w, fell
