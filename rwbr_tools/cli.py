@@ -14,6 +14,7 @@ import sys
 #: Modules that register subcommands, in the order ``--help`` lists them.
 TOOL_MODULES: tuple[str, ...] = (
     "rwbr_tools.experiment_cli",
+    "rwbr_tools.sweep_cli",
     "rwbr_tools.up_cli",
     "rwbr_bag.cli",
 )

@@ -83,6 +83,18 @@ def build_dataclass(cls: type, values: dict[str, Any], prefix: str = "", base: A
         raise ValueError(f"{prefix.rstrip('.') or cls.__name__}: {exc}") from exc
 
 
+def read_settings(path: Path | str) -> dict[str, Any]:
+    """The top-level mapping of a YAML (or JSON) settings file."""
+    text = Path(path).read_text()
+    try:
+        data = yaml.safe_load(text) or {}
+    except yaml.YAMLError as exc:
+        raise ValueError(f"{path}: not valid YAML: {exc}") from exc
+    if not isinstance(data, dict):
+        raise ValueError(f"{path}: expected a mapping of settings at the top level")
+    return data
+
+
 def load_episode_config(
     path: Path | str | None,
     overrides: dict[str, Any] | None = None,
@@ -91,14 +103,7 @@ def load_episode_config(
     """EpisodeConfig from a YAML file (or none) and then ``overrides`` (CLI flags)."""
     cfg = base if base is not None else EpisodeConfig()
     if path is not None:
-        text = Path(path).read_text()
-        try:
-            data = yaml.safe_load(text) or {}
-        except yaml.YAMLError as exc:
-            raise ValueError(f"{path}: not valid YAML: {exc}") from exc
-        if not isinstance(data, dict):
-            raise ValueError(f"{path}: expected a mapping of settings at the top level")
-        cfg = build_dataclass(EpisodeConfig, data, base=cfg)
+        cfg = build_dataclass(EpisodeConfig, read_settings(path), base=cfg)
     if overrides:
         cfg = build_dataclass(EpisodeConfig, overrides, base=cfg)
     return cfg
