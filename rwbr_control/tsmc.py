@@ -157,7 +157,7 @@ def tsmc_law(
     """Eqs. 4, 5 and 9 for a kappa inside K: (x1, x2, s, zeta2, u_eq, u_tsmc, u_adp, u, tau).
 
     The one implementation of the control law: :meth:`Tsmc.compute` calls it with floats and
-    ``ops=SCALAR``, :class:`rwbr_control.batch_tsmc.BatchTsmc` with arrays (one entry per plant)
+    ``ops=SCALAR``, :func:`rwbr_control.batch_tsmc.compute_batch` with arrays (one entry per plant)
     and ``ops=ARRAY``. ``n`` holds the nominal parameters of eq. 4's feedback transformation.
     """
     x1 = phi - phi_d

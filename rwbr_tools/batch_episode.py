@@ -1,7 +1,7 @@
 """Episodes without a learner (plain TSMC, a constant kappa) for many plants at once.
 
 :func:`run_batch_episode` runs the loop of :func:`rwbr_tools.episode.run_episode` on a
-:class:`rwbr_sim.batch_plant.BatchPlant` with a :class:`rwbr_control.batch_tsmc.BatchTsmc`: the
+:class:`rwbr_sim.batch_plant.BatchPlant` with :func:`rwbr_control.batch_tsmc.compute_batch`: the
 same control ticks, zero-order hold, RK4 and V_c of eq. 11, with numpy arrays across plants in
 place of floats. Its metrics equal scalar episodes to rounding (tests/test_batch_plant.py). A
 plant that falls is dropped after the interval in which it fell, exactly where the scalar episode
@@ -16,7 +16,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from rwbr_control.batch_tsmc import BatchTsmc
+from rwbr_control.batch_tsmc import compute_batch
+from rwbr_control.tsmc import Tsmc
 from rwbr_sim.batch_plant import BatchPlant
 from rwbr_sim.disturbance import Disturbance
 from rwbr_sim.plant import PlantState
@@ -83,7 +84,7 @@ def run_batch_episode(
         first.fall_angle,
         first.q_diag,
     )
-    ctrl = BatchTsmc(first.gains, first.nominal_params, first.bounds)
+    ctrl = Tsmc(first.gains, first.nominal_params, first.bounds)
     # Plain TSMC: the null learner's kappa is (0, 0) at every tick, as no kappa at all.
     kappa = first.const_kappa if first.const_kappa is not None else (0.0, 0.0)
     dt = 1.0 / first.control_hz
@@ -110,7 +111,7 @@ def run_batch_episode(
 
     for k in range(n):
         phi = plant.phi
-        out = ctrl.compute(phi, plant.phi_dot, kappa)
+        out = compute_batch(ctrl, phi, plant.phi_dot, kappa)
         res = plant.step(out.tau, dt)
         v_state = v_state + res.x_cost
         v_eff = v_eff + r * out.u * out.u * dt

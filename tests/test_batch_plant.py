@@ -6,7 +6,7 @@ import math
 import numpy as np
 import pytest
 
-from rwbr_control.batch_tsmc import BatchTsmc
+from rwbr_control.batch_tsmc import compute_batch
 from rwbr_control.tsmc import Tsmc
 from rwbr_sim.batch_plant import BatchPlant
 from rwbr_sim.disturbance import Disturbance
@@ -99,8 +99,8 @@ def test_batch_tsmc_equals_scalar_tsmc():
     rng = np.random.default_rng(2)
     phi, rate = rng.uniform(-0.5, 0.5, 50), rng.uniform(-2.0, 2.0, 50)
     phi[0] = 0.0  # the floored singularity of d/dt x1^(q0/p0)
-    out = BatchTsmc().compute(phi, rate, (-0.3, 0.7))
     ref = Tsmc()
+    out = compute_batch(ref, phi, rate, (-0.3, 0.7))
     for i in range(phi.size):
         o = ref.compute(float(phi[i]), float(rate[i]), (-0.3, 0.7))
         for name in ("s", "u_eq", "u_tsmc", "u_adp", "u", "tau"):
@@ -109,7 +109,7 @@ def test_batch_tsmc_equals_scalar_tsmc():
 
 def test_batch_refuses_what_it_cannot_run():
     with pytest.raises(ValueError, match="outside K"):
-        BatchTsmc().compute(np.zeros(2), np.zeros(2), (0.9, 0.0))
+        compute_batch(Tsmc(), np.zeros(2), np.zeros(2), (0.9, 0.0))
     with pytest.raises(ValueError, match="has a learner"):
         run_batch_episode([EpisodeConfig(controller="rs-tsmc")])
     a, b = _configs(1, 1.0)[:2]
