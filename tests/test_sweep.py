@@ -334,3 +334,24 @@ def test_killing_a_dask_worker_mid_sweep_still_gives_the_same_numbers(tmp_path, 
     assert not psutil.pid_exists(killed) or psutil.Process(killed).status() == "zombie"
     assert json.loads(out.read_text())["runs"] == reference["runs"]
     assert "dask worker" in stdout
+
+
+def test_experiment_config_keys_still_work_and_a_sweep_reads_the_same_file(tmp_path, capsys):
+    cfg = tmp_path / "robot.yaml"
+    cfg.write_text(
+        "true_params: {J: 0.0333, I2: 0.0045, M: 0.29}\nphi0: 0.15\nnoise_std: 0.01\nseed: 3\n"
+        "duration: 2\n"
+    )
+    out = tmp_path / "exp.json"
+    argv = ["experiment", "--config", str(cfg), "--case", "1", "--controller", "tsmc"]
+    assert main([*argv, "--const-grid", "0", "--no-progress", "--json", str(out)]) == 0
+    (run,) = json.loads(out.read_text())["runs"]
+    assert run["settings"]["true_params"] == {"J": 0.0333, "I2": 0.0045, "M": 0.29, "g": 9.81}
+    assert (run["phi0"], run["noise_std"], run["seed"]) == (0.15, 0.01, 3)
+    capsys.readouterr()
+    out = tmp_path / "sweep.json"
+    argv = ["sweep", "--config", str(cfg), "--plants", "2", "--controller", "tsmc", "--case", "1"]
+    assert main([*argv, "--workers", "1", "--no-progress", "--json", str(out)]) == 0
+    assert "note: true_params" in capsys.readouterr().err
+    st = json.loads(out.read_text())["settings"]
+    assert (st["seed"], st["noise_std"], st["duration"]) == (3, 0.01, 2.0)
