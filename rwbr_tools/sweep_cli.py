@@ -146,8 +146,11 @@ def _spec(args: argparse.Namespace) -> tuple[SweepSpec, list[str]]:
         )
         if v is not None
     }
+    data = read_settings(args.config) if args.config else None
+    if data is not None and {"runs", "settings"} <= set(data):
+        data = data["settings"]  # a sweep's own --json: rerun it
     return build_spec(
-        read_settings(args.config) if args.config else None,
+        data,
         plants=args.plants,
         seed=args.seed,
         box=args.box,

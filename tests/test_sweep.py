@@ -161,9 +161,9 @@ def test_json_schema_ratio_csv_and_plots(tmp_path, reference, capsys):
     assert t["episodes"] == len(runs) and t["workers"] == 1 and t["wall_s"] > 0
     st = doc["settings"]
     assert st["plants"] == 10 and st["seed"] == 5 and st["duration"] == 6.0 and st["chunk"] == 4
-    # the settings rerun the sweep: as a --config file they give the same runs
+    # the settings rerun the sweep: a sweep's JSON as --config gives the same runs
     cfg = tmp_path / "settings.json"
-    cfg.write_text(json.dumps(st))
+    cfg.write_text(json.dumps(doc))
     csv_path, plots = tmp_path / "runs.csv", tmp_path / "plots"
     out = tmp_path / "again.json"
     args = ["sweep", "--config", str(cfg), "--workers", "1", "--no-progress", "--json", str(out)]
