@@ -10,6 +10,7 @@ from __future__ import annotations
 import argparse
 import importlib
 import sys
+from typing import NoReturn
 
 #: Modules that register subcommands, in the order ``--help`` lists them.
 TOOL_MODULES: tuple[str, ...] = (
@@ -20,6 +21,16 @@ TOOL_MODULES: tuple[str, ...] = (
 )
 
 
+def one_line_errors(parser: argparse.ArgumentParser) -> None:
+    """Make ``parser`` report a bad flag in one line on stderr (no usage dump), exit code 2."""
+
+    def error(message: str) -> NoReturn:
+        print(f"{parser.prog}: {message} (see {parser.prog} --help)", file=sys.stderr)
+        sys.exit(2)
+
+    parser.error = error  # type: ignore[method-assign]
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The ``rwbr`` parser with every available subcommand."""
     parser = argparse.ArgumentParser(
@@ -27,6 +38,7 @@ def build_parser() -> argparse.ArgumentParser:
         description="Reaction wheel bicycle robot balancing with RS-TSMC: batch experiments, "
         "the ROS 2 graph, and MCAP bag tools.",
     )
+    one_line_errors(parser)  # e.g. an unknown flag after any subcommand
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     for name in TOOL_MODULES:
         try:

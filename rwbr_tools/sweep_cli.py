@@ -9,8 +9,8 @@ import json
 import os
 import sys
 from pathlib import Path
-from typing import NoReturn
 
+from rwbr_tools.cli import one_line_errors
 from rwbr_tools.config import read_settings
 from rwbr_tools.experiment_cli import _clean
 from rwbr_tools.sweep import (
@@ -105,12 +105,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--csv", type=Path, default=None, help="write one row per run here")
     p.add_argument("--plots", type=Path, default=None, help="write the sweep's PNGs here")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
-
-    def error(message: str) -> NoReturn:  # one line, exit 2 (argparse prints the usage too)
-        print(f"rwbr sweep: {message} (see rwbr sweep --help)", file=sys.stderr)
-        sys.exit(2)
-
-    p.error = error  # type: ignore[method-assign]
+    one_line_errors(p)
     p.set_defaults(func=run)
 
 

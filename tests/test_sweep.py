@@ -205,6 +205,7 @@ def test_two_local_workers_and_another_chunk_give_the_same_numbers(tmp_path, ref
         (["--controller", "lqr"], "invalid choice"),
         (["--plants", "0"], "plants must be >= 1"),
         (["--duration", "-1"], "duration"),
+        (["--frobnicate"], "unrecognized arguments"),
     ],
 )
 def test_bad_flags_give_one_line_and_exit_2(argv, message, capsys):
