@@ -22,8 +22,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from rwbr_common.model import NOMINAL_PARAMS, RwbrParams
 from rwbr_sim.elementwise import SCALAR, Num, Ops
-from rwbr_sim.params import NOMINAL_PARAMS, RwbrParams
 
 
 def odd_pow(x: Num, q: int, p: int, ops: Ops = SCALAR) -> Num:

@@ -19,9 +19,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from rwbr_common.model import RwbrParams
 from rwbr_sim.disturbance import Disturbance
 from rwbr_sim.elementwise import ARRAY
-from rwbr_sim.params import RwbrParams
 from rwbr_sim.plant import (
     ActuatorLimits,
     PlantState,

@@ -23,9 +23,9 @@ from typing import Any
 
 import numpy as np
 
+from rwbr_common.model import TRUE_PARAMS, RwbrParams
 from rwbr_sim.disturbance import Disturbance
 from rwbr_sim.elementwise import SCALAR, Num, Ops
-from rwbr_sim.params import TRUE_PARAMS, RwbrParams
 
 
 @dataclass(frozen=True)

@@ -17,6 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from rwbr_control.batch_tsmc import compute_batch
+from rwbr_control.cost import CostAccumulator
 from rwbr_control.tsmc import Tsmc
 from rwbr_sim.batch_plant import BatchPlant
 from rwbr_sim.disturbance import Disturbance
@@ -89,9 +90,10 @@ def run_batch_episode(
     kappa = first.const_kappa if first.const_kappa is not None else (0.0, 0.0)
     dt = 1.0 / first.control_hz
     n = round(first.duration * first.control_hz)
-    r = first.r
     size = len(cfgs)
-    v_state, v_eff, peak_phi = np.zeros(size), np.zeros(size), np.zeros(size)
+    # One accumulator (as run_episode's) holding an array entry per plant still stepped.
+    cost = CostAccumulator(first.q_diag, first.r, np.zeros(size), np.zeros(size))  # type: ignore[arg-type]
+    peak_phi = np.zeros(size)
     done: dict[int, EpisodeOutcome] = {}
     step_progress = max(1, n // 50)
 
@@ -99,9 +101,9 @@ def run_batch_episode(
         for row in np.flatnonzero(rows):
             i = int(plant.index[row])
             done[i] = EpisodeOutcome(
-                float(v_state[row] + v_eff[row]),
-                float(v_state[row]),
-                float(v_eff[row]),
+                float(cost.total[row]),  # type: ignore[index]
+                float(cost.state[row]),  # type: ignore[index]
+                float(cost.effort[row]),  # type: ignore[index]
                 fell_at is not None,
                 fell_at,
                 float(peak_phi[row]),
@@ -113,14 +115,15 @@ def run_batch_episode(
         phi = plant.phi
         out = compute_batch(ctrl, phi, plant.phi_dot, kappa)
         res = plant.step(out.tau, dt)
-        v_state = v_state + res.x_cost
-        v_eff = v_eff + r * out.u * out.u * dt
+        cost.add_state_integral(res.x_cost)  # type: ignore[arg-type]
+        cost.add_effort(out.u, dt)  # type: ignore[arg-type]
         peak_phi = np.maximum(peak_phi, np.abs(phi))
         if res.fell.any():
             finish(res.fell, res.t)
             keep = ~res.fell
             plant.keep(keep)
-            v_state, v_eff, peak_phi = v_state[keep], v_eff[keep], peak_phi[keep]
+            cost.state, cost.effort = cost.state[keep], cost.effort[keep]  # type: ignore[index]
+            peak_phi = peak_phi[keep]
             if len(plant) == 0:
                 break
         if progress is not None and k % step_progress == 0:

@@ -16,7 +16,7 @@ from typing import NoReturn
 TOOL_MODULES: tuple[str, ...] = (
     "rwbr_tools.experiment_cli",
     "rwbr_tools.sweep_cli",
-    "rwbr_tools.up_cli",
+    "rwbr_tools.up.cli",
     "rwbr_bag.cli",
 )
 

@@ -23,9 +23,9 @@ from typing import Any
 
 import numpy as np
 
-from rwbr_sim.params import RwbrParams
+from rwbr_common.model import RwbrParams
+from rwbr_common.settings import build_dataclass
 from rwbr_tools.batch_episode import EpisodeOutcome, run_batch_episode
-from rwbr_tools.config import build_dataclass
 from rwbr_tools.episode import CONTROLLERS, EpisodeConfig, run_episode
 
 #: Controllers of a sweep: the experiment's, and ``const`` (a constant kappa, --const-kappa).

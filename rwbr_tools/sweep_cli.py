@@ -6,12 +6,12 @@ import argparse
 import csv
 import dataclasses
 import json
-import os
 import sys
 from pathlib import Path
 
+from rwbr_common.paths import check_output_dir, check_output_path, write_atomically
+from rwbr_common.settings import load_yaml_mapping
 from rwbr_tools.cli import one_line_errors
-from rwbr_tools.config import read_settings
 from rwbr_tools.experiment_cli import _clean
 from rwbr_tools.sweep import (
     RUN_FIELDS,
@@ -25,10 +25,6 @@ from rwbr_tools.sweep import (
     make_tasks,
     summarise,
 )
-
-
-class UsageError(ValueError):
-    """A bad flag or output path: one line on stderr, exit code 2."""
 
 
 def _kappa(text: str) -> tuple[float, float]:
@@ -109,28 +105,6 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(func=run)
 
 
-def _writable_file(path: Path, flag: str) -> None:
-    if path.is_dir():
-        raise UsageError(f"{flag} {path}: is a directory")
-    try:
-        path.parent.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise UsageError(f"{flag} {path}: cannot create its folder: {exc.strerror}") from None
-    if not os.access(path.parent, os.W_OK) or (path.exists() and not os.access(path, os.W_OK)):
-        raise UsageError(f"{flag} {path}: not writable")
-
-
-def _writable_dir(path: Path, flag: str) -> None:
-    if path.exists() and not path.is_dir():
-        raise UsageError(f"{flag} {path}: exists and is not a directory")
-    try:
-        path.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise UsageError(f"{flag} {path}: cannot create it: {exc.strerror}") from None
-    if not os.access(path, os.W_OK):
-        raise UsageError(f"{flag} {path}: not writable")
-
-
 def _spec(args: argparse.Namespace) -> tuple[SweepSpec, list[str]]:
     episode = {
         k: v
@@ -141,7 +115,7 @@ def _spec(args: argparse.Namespace) -> tuple[SweepSpec, list[str]]:
         )
         if v is not None
     }
-    data = read_settings(args.config) if args.config else None
+    data = load_yaml_mapping(args.config) if args.config else None
     if data is not None and {"runs", "settings"} <= set(data):
         data = data["settings"]  # a sweep's own --json: rerun it
     return build_spec(
@@ -164,17 +138,15 @@ def run(args: argparse.Namespace) -> int:
     """Execute ``rwbr sweep``."""
     try:
         if args.workers is not None and args.scheduler is not None:
-            raise UsageError("give --workers (local) or --scheduler (Dask), not both")
+            raise ValueError("give --workers (local) or --scheduler (Dask), not both")
         if args.workers is not None and args.workers < 1:
-            raise UsageError(f"--workers must be >= 1, got {args.workers}")
+            raise ValueError(f"--workers must be >= 1, got {args.workers}")
         if args.scheduler is not None and "://" not in args.scheduler:
-            raise UsageError(f"--scheduler must look like tcp://HOST:PORT, got {args.scheduler!r}")
+            raise ValueError(f"--scheduler must look like tcp://HOST:PORT, got {args.scheduler!r}")
         spec, notes = _spec(args)
-        for path, flag in ((args.json, "--json"), (args.csv, "--csv")):
-            if path is not None:
-                _writable_file(path, flag)
-        if args.plots is not None:
-            _writable_dir(args.plots, "--plots")
+        check_output_path(args.json, "--json")
+        check_output_path(args.csv, "--csv")
+        check_output_dir(args.plots, "--plots")
     except (ValueError, OSError) as exc:
         print(f"rwbr sweep: {exc}", file=sys.stderr)
         return 2
@@ -229,9 +201,10 @@ def run(args: argparse.Namespace) -> int:
                 "tasks": info.tasks,
             },
         }
-        args.json.write_text(json.dumps(_clean(doc), indent=1))
+        write_atomically(args.json, json.dumps(_clean(doc), indent=1))
         print(f"wrote {args.json}")
     if args.csv:
+        args.csv.parent.mkdir(parents=True, exist_ok=True)
         with args.csv.open("w", newline="") as fh:
             w = csv.DictWriter(fh, fieldnames=RUN_FIELDS)
             w.writeheader()

@@ -117,8 +117,16 @@ def run_dask(
             )
             for t in tasks
         ]
-        for _, res in as_completed(futures, with_results=True):
-            on_done(res)
+        try:
+            for _, res in as_completed(futures, with_results=True):
+                on_done(res)
+        except RuntimeError as exc:
+            if "deserializ" not in str(exc):
+                raise
+            raise ConnectionError(
+                f"the Dask cluster at {scheduler} cannot load rwbr's tasks: install the same rwbr "
+                "(./scripts/setup.sh) where the scheduler and the workers run"
+            ) from None
         wall = time.perf_counter() - t0
     finally:
         client.close()
