@@ -4,7 +4,8 @@ Each plant has its own true parameters, initial state and pavement noise (seeded
 :class:`rwbr_sim.disturbance.Disturbance`); all share the disturbance case (d2 of eq. 27 or 28),
 the actuator limits, the RK4 step and the fall angle. The integration is
 :func:`rwbr_sim.plant.rk4_hold`, the scalar plant's own code run on arrays, so a plant of the
-batch follows the scalar :class:`rwbr_sim.plant.RwbrPlant` to rounding (tests/test_batch_plant.py).
+batch follows the scalar :class:`rwbr_sim.plant.RwbrPlant` to rounding
+(tests/core/test_batch_plant.py).
 
 A plant that falls is dropped with :meth:`BatchPlant.keep` once its interval is complete, as the
 scalar episode stops after the interval in which it fell; :attr:`BatchPlant.index` maps the rows

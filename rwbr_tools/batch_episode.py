@@ -3,8 +3,8 @@
 :func:`run_batch_episode` runs the loop of :func:`rwbr_tools.episode.run_episode` on a
 :class:`rwbr_sim.batch_plant.BatchPlant` with :func:`rwbr_control.batch_tsmc.compute_batch`: the
 same control ticks, zero-order hold, RK4 and V_c of eq. 11, with numpy arrays across plants in
-place of floats. Its metrics equal scalar episodes to rounding (tests/test_batch_plant.py). A
-plant that falls is dropped after the interval in which it fell, exactly where the scalar episode
+place of floats. Its metrics equal scalar episodes to rounding (tests/core/test_batch_plant.py).
+A plant that falls is dropped after the interval in which it fell, exactly where the scalar episode
 stops. Only the metrics come back (:class:`EpisodeOutcome`), not the time series.
 """
 
