@@ -234,19 +234,23 @@ def test_output_paths_are_checked_before_the_run(tmp_path, capsys):
 
 def test_a_killed_local_worker_is_replaced_and_the_results_are_the_same(tmp_path, reference):
     out = tmp_path / "killed.json"
+    me = psutil.Process()
+    others = {p.pid for p in me.children()}  # e.g. a Dask cluster of another test
+
+    def pool_workers() -> list[psutil.Process]:  # forked: our own command line
+        return [p for p in me.children() if p.pid not in others and p.cmdline() == me.cmdline()]
+
     rc: list[int] = []
     th = threading.Thread(
         target=lambda: rc.append(main([*SWEEP, "--workers", "2", "--json", str(out)]))
     )
     th.start()
-    me = psutil.Process()
     killed = None
     deadline = time.monotonic() + 60
     while th.is_alive() and killed is None and time.monotonic() < deadline:
-        kids = me.children()
-        if kids:
+        if pool_workers():
             time.sleep(0.3)  # let it take up tasks
-            kids = me.children()
+            kids = pool_workers()
             if kids:
                 killed = kids[0].pid
                 os.kill(killed, signal.SIGKILL)
