@@ -59,15 +59,16 @@ def run_local(
     if workers < 1:
         raise ValueError(f"workers must be >= 1, got {workers}")
     t0 = time.perf_counter()
-    if workers == 1:
+    if workers == 1 or len(tasks) <= 1:
         for task in tasks:
             on_done(run_task(task))
         return RunInfo("local", 1, time.perf_counter() - t0, len(tasks))
     pending = {t.index: t for t in tasks}
+    workers = min(workers, len(tasks))  # no idle processes for a short sweep
     restarts = 0
     while pending:
         try:
-            with ProcessPoolExecutor(max_workers=min(workers, len(pending))) as pool:
+            with ProcessPoolExecutor(max_workers=workers) as pool:
                 futures = {pool.submit(run_task, t) for t in pending.values()}
                 while futures:
                     finished, futures = wait(futures, return_when=FIRST_COMPLETED)
