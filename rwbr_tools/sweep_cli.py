@@ -47,7 +47,6 @@ def register(sub: argparse._SubParsersAction) -> None:
         "experiment`. Episodes without a learner run vectorised; learner episodes one per task, "
         "on local worker processes or a Dask cluster (--scheduler). The same seed gives the same "
         "numbers whatever the workers or executor. See docs/sweep.md.",
-        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
     )
     p.add_argument("--plants", type=int, default=None, help="population size (100)")
     p.add_argument("--seed", type=int, default=None, help="seed of the population (0)")
