@@ -25,6 +25,7 @@ import numpy as np
 
 from rwbr_common.model import RwbrParams
 from rwbr_common.settings import build_dataclass
+from rwbr_common.values import to_float, to_int, to_str
 from rwbr_tools.batch_episode import EpisodeOutcome, run_batch_episode
 from rwbr_tools.episode import CONTROLLERS, EpisodeConfig, run_episode
 
@@ -202,22 +203,10 @@ SWEEP_KEYS: tuple[str, ...] = (
 REPLACED_KEYS: tuple[str, ...] = ("true_params", "phi0", "case", "controller", "const_kappa")
 
 
-def _number(v: Any, key: str) -> float:
-    if isinstance(v, bool) or not isinstance(v, int | float):
-        raise ValueError(f"{key}: expected a number, got {v!r}")
-    return float(v)
-
-
-def _integer(v: Any, key: str) -> int:
-    if isinstance(v, bool) or not isinstance(v, int):
-        raise ValueError(f"{key}: expected an integer, got {v!r}")
-    return v
-
-
 def _pair(v: Any, key: str) -> tuple[float, float]:
     if not isinstance(v, list | tuple) or len(v) != 2:
         raise ValueError(f"{key}: expected a list of 2 numbers, got {v!r}")
-    return (_number(v[0], f"{key}[0]"), _number(v[1], f"{key}[1]"))
+    return (to_float(f"{key}[0]", v[0]), to_float(f"{key}[1]", v[1]))
 
 
 def _items(v: Any, key: str) -> list[Any]:
@@ -251,9 +240,9 @@ def build_spec(
         for k in REPLACED_KEYS
         if rest.pop(k, None) is not None
     ]
-    cfg_seed = _integer(rest.pop("seed"), "seed") if "seed" in rest else DEFAULTS.seed
+    cfg_seed = to_int("seed", rest.pop("seed")) if "seed" in rest else DEFAULTS.seed
     cfg_noise = (
-        _number(rest.pop("noise_std"), "noise_std") if "noise_std" in rest else DEFAULTS.noise_std
+        to_float("noise_std", rest.pop("noise_std")) if "noise_std" in rest else DEFAULTS.noise_std
     )
     base = build_dataclass(EpisodeConfig, rest, base=EpisodeConfig())
     if episode:
@@ -265,11 +254,12 @@ def build_spec(
         the_box = PopulationBox.parse(sw["box"], nominal) if "box" in sw else None
     if cases is None:
         cases = [
-            _integer(c, "cases[]") for c in _items(sw.get("cases", list(DEFAULTS.cases)), "cases")
+            to_int("cases[]", c) for c in _items(sw.get("cases", list(DEFAULTS.cases)), "cases")
         ]
     if controllers is None:
         controllers = [
-            str(c) for c in _items(sw.get("controllers", list(DEFAULTS.controllers)), "controllers")
+            to_str("controllers[]", c)
+            for c in _items(sw.get("controllers", list(DEFAULTS.controllers)), "controllers")
         ]
     if const_kappas is None:
         const_kappas = [
@@ -279,7 +269,7 @@ def build_spec(
         base=base,
         plants=plants
         if plants is not None
-        else _integer(sw.get("plants", DEFAULTS.plants), "plants"),
+        else to_int("plants", sw.get("plants", DEFAULTS.plants)),
         seed=seed if seed is not None else cfg_seed,
         box=the_box,
         phi0_range=phi0_range or _pair(sw.get("phi0_range", DEFAULTS.phi0_range), "phi0_range"),
@@ -287,12 +277,12 @@ def build_spec(
         noise_fraction=(
             noise_fraction
             if noise_fraction is not None
-            else _number(sw.get("noise_fraction", DEFAULTS.noise_fraction), "noise_fraction")
+            else to_float("noise_fraction", sw.get("noise_fraction", DEFAULTS.noise_fraction))
         ),
         cases=tuple(cases),
         controllers=tuple(controllers),
         const_kappas=tuple(tuple(k) for k in const_kappas),  # type: ignore[misc]
-        chunk=chunk if chunk is not None else _integer(sw.get("chunk", DEFAULTS.chunk), "chunk"),
+        chunk=chunk if chunk is not None else to_int("chunk", sw.get("chunk", DEFAULTS.chunk)),
     )
     return spec, notes
 
