@@ -44,6 +44,7 @@ from sensor_msgs.msg import Imu, JointState
 
 from msg_defs import (
     CONTROL_TELEMETRY,
+    DEFAULT_NAMESPACE,
     DIAGNOSTICS,
     GAIN_CORRECTION,
     IMU,
@@ -96,6 +97,7 @@ class HilBridge(Node):
     """MAVLink 2 (UDP) <-> ROS adapter around LinkRx / LinkTx / SessionTracker."""
 
     def __init__(self, **kwargs: Any) -> None:
+        kwargs.setdefault("namespace", DEFAULT_NAMESPACE)
         super().__init__("hil_bridge", **kwargs)
         self.params = BoundParams(self, HIL_SCHEMA, None, frozen=tuple(HIL_SCHEMA.defaults()))
         cfg = self.params.config
@@ -171,26 +173,29 @@ class HilBridge(Node):
                 f"cannot listen on {listen[0]}:{listen[1]}: {exc.strerror or exc}"
             ) from None
         self.sock.settimeout(0.1)
-        self.pub_imu = self.create_publisher(Imu, IMU.name, to_rclpy(IMU.qos))
+        self.pub_imu = self.create_publisher(Imu, IMU.relative, to_rclpy(IMU.qos))
         self.pub_wheel = self.create_publisher(
-            JointState, WHEEL_STATE.name, to_rclpy(WHEEL_STATE.qos)
+            JointState, WHEEL_STATE.relative, to_rclpy(WHEEL_STATE.qos)
         )
         self.pub_robot = self.create_publisher(
-            JointState, SIM_TELEMETRY.name, to_rclpy(SIM_TELEMETRY.qos)
+            JointState, SIM_TELEMETRY.relative, to_rclpy(SIM_TELEMETRY.qos)
         )
         self.pub_diag_now = self.create_publisher(
             DiagnosticArray, DIAGNOSTICS.name, to_rclpy(DIAGNOSTICS.qos)
         )
         if self.split == "plant":
             self.create_subscription(
-                JointState, WHEEL_EFFORT_CMD.name, self._on_cmd, to_rclpy(WHEEL_EFFORT_CMD.qos)
+                JointState, WHEEL_EFFORT_CMD.relative, self._on_cmd, to_rclpy(WHEEL_EFFORT_CMD.qos)
             )
         else:
             self.pub_ctrl = self.create_publisher(
-                JointState, CONTROL_TELEMETRY.name, to_rclpy(CONTROL_TELEMETRY.qos)
+                JointState, CONTROL_TELEMETRY.relative, to_rclpy(CONTROL_TELEMETRY.qos)
             )
             self.create_subscription(
-                Vector3Stamped, GAIN_CORRECTION.name, self._on_kappa, to_rclpy(GAIN_CORRECTION.qos)
+                Vector3Stamped,
+                GAIN_CORRECTION.relative,
+                self._on_kappa,
+                to_rclpy(GAIN_CORRECTION.qos),
             )
         create_diagnostics(self, 1.0 / cfg["diagnostics_hz"], self._diagnostics)
         self.create_timer(1.0 / cfg["heartbeat_hz"], self._heartbeat, clock=steady_clock())
@@ -464,7 +469,10 @@ class HilBridge(Node):
             f"link lost: no valid state from {self.robot[0]}:{self.robot[1]} for "
             f"{delay * 1e3:.0f} ms; commands stop"
         )
-        self.pub_diag_now.publish(diagnostic_array_msg(now, self._diagnostics()))
+        statuses = self._diagnostics()
+        for st in statuses:  # tagged with the graph, as create_diagnostics does
+            st.hardware_id = self.get_namespace().strip("/")
+        self.pub_diag_now.publish(diagnostic_array_msg(now, statuses))
 
     def _diagnostics(self) -> list[Any]:
         t = self.tracker

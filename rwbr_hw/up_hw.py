@@ -12,7 +12,6 @@ from __future__ import annotations
 import argparse
 import json
 import sys
-from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -134,17 +133,18 @@ class HwPlan:
             bridge["rt_priority"] = sim["rt_priority"]
         params["hil_bridge"] = {**bridge, **params.get("hil_bridge", {})}
 
-    def ready(self, n: Any) -> bool:
-        """Bridge, controller (or the bridge's control telemetry), learner and monitor matched."""
+    def ready(self, n: Any, ns: str) -> bool:
+        """Bridge, controller (or the bridge's control telemetry), learner and monitor matched
+        (topics of graph namespace ``ns``)."""
         ok = (
-            n.count_publishers(SIM_TELEMETRY.name) >= 1
-            and n.count_publishers(CONTROL_TELEMETRY.name) >= 1
-            and n.count_subscribers(CONTROL_TELEMETRY.name) >= 2
-            and n.count_publishers(GAIN_CORRECTION.name) >= 1
+            n.count_publishers(SIM_TELEMETRY.in_namespace(ns)) >= 1
+            and n.count_publishers(CONTROL_TELEMETRY.in_namespace(ns)) >= 1
+            and n.count_subscribers(CONTROL_TELEMETRY.in_namespace(ns)) >= 2
+            and n.count_publishers(GAIN_CORRECTION.in_namespace(ns)) >= 1
         )
         if self.hw.split == "plant":
-            ok = ok and n.count_subscribers(IMU.name) >= 1
-            ok = ok and n.count_subscribers(WHEEL_EFFORT_CMD.name) >= 1
+            ok = ok and n.count_subscribers(IMU.in_namespace(ns)) >= 1
+            ok = ok and n.count_subscribers(WHEEL_EFFORT_CMD.in_namespace(ns)) >= 1
         return ok
 
     def board_argv(self) -> list[str]:
@@ -157,10 +157,6 @@ class HwPlan:
         for flag, value in self.hw.board.items():
             argv += [flag, str(value)]
         return argv
-
-    def start_plant(self, start: Callable[[str, list[str]], Any]) -> Any:
-        """Start the emulator (``start(name, argv)``), or nothing for a real robot."""
-        return start("rwbr_board", self.board_argv()) if self.hw.emulate else None
 
     def summary(self, mon: Any) -> dict[str, Any]:
         """Extra summary entries: the bridge's last link report (``link``) and the emulator's

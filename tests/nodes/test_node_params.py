@@ -64,7 +64,7 @@ def test_kappa_nan_out_of_k_and_stale_never_applied(context):
         node._on_kappa(kappa_msg(10_000_000, math.nan, 0.1, 0.1))
         node._on_kappa(kappa_msg(10_000_000, 0.9, 0.1, 0.1))  # outside K = [-0.8, 0.8]^2
         node._on_kappa(kappa_msg(10_000_000, 0.2, 0.1, -1.0))  # bad horizon
-        assert node.kappa is None
+        assert node.hold.current is None
         assert node.counts["kappa_rejected_non_finite"] == 1
         assert node.counts["kappa_rejected_out_of_range"] == 1
         assert node.counts["kappa_rejected_malformed"] == 1
@@ -124,7 +124,7 @@ def test_params_file_is_read(context, tmp_path):
     f.write_text(
         yaml.safe_dump(
             {
-                "tsmc_controller": {
+                "/**/tsmc_controller": {
                     "ros__parameters": {
                         "mode": "tsmc",
                         "gains": {"alpha0": 4},
@@ -146,7 +146,7 @@ def test_params_file_is_read(context, tmp_path):
 def test_bad_params_file_refuses_to_start(context, tmp_path):
     f = tmp_path / "p.yaml"
     f.write_text(
-        yaml.safe_dump({"tsmc_controller": {"ros__parameters": {"gains": {"beta1": -2.0}}}})
+        yaml.safe_dump({"/**/tsmc_controller": {"ros__parameters": {"gains": {"beta1": -2.0}}}})
     )
     with pytest.raises(ValueError, match="beta1"):
         controller(context(["prog", "--ros-args", "--params-file", str(f)]))
@@ -200,7 +200,7 @@ def test_schema_defaults_are_the_dataclass_defaults_and_config_files_match():
             f"config/{schema.node}.yaml is stale: python -m rwbr_tools.node_config "
             "--write-config config"
         )
-        flat = _flatten(yaml.safe_load(text)[schema.node]["ros__parameters"])
+        flat = _flatten(yaml.safe_load(text)[schema.yaml_key]["ros__parameters"])
         assert schema.build(flat) == schema.build({})  # the file holds exactly the defaults
 
 
