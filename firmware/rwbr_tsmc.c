@@ -67,15 +67,16 @@ int rwbr_tsmc_compute(const rwbr_tsmc_config_t *c, double phi, double phi_dot,
 int rwbr_kappa_at(const rwbr_kappa_t *k, const rwbr_tsmc_config_t *c, int use_learner,
                   uint64_t now_us, double kappa[2])
 {
-    double age;
+    int64_t d_ns, h_ns;
     kappa[0] = 0.0;
     kappa[1] = 0.0;
     if (!use_learner || !k->have) {
         return 0;
     }
-    /* the same arithmetic as GainCorrection.expired: integer nanoseconds times 1e-9 */
-    age = (double)(((int64_t)now_us - (int64_t)k->stamp_us) * 1000) * 1e-9;
-    if (age > k->horizon_s || age < -k->horizon_s) {
+    /* the rule of rwbr_control.kappa_hold.Correction.expired, in integer nanoseconds */
+    d_ns = ((int64_t)now_us - (int64_t)k->stamp_us) * 1000;
+    h_ns = (int64_t)llround(k->horizon_s * 1e9);
+    if (d_ns > h_ns || -d_ns > h_ns) {
         return 0; /* expired: plain TSMC */
     }
     if (!in_k(c, k->k)) {

@@ -31,7 +31,7 @@ typedef struct {
 int rwbr_tsmc_compute(const rwbr_tsmc_config_t *c, double phi, double phi_dot,
                       const double kappa[2], rwbr_tsmc_out_t *out);
 
-/* The correction to apply at board time now_us (rwbr_control.tsmc_node.kappa_at): writes kappa
+/* The correction to apply at board time now_us (rwbr_control.kappa_hold): writes kappa
  * (0, 0 when not valid) and returns 1 if valid. */
 int rwbr_kappa_at(const rwbr_kappa_t *k, const rwbr_tsmc_config_t *c, int use_learner,
                   uint64_t now_us, double kappa[2]);

@@ -1,5 +1,5 @@
 """The board's C library (firmware/), built by gcc here and loaded with ctypes: its TSMC matches
-the Python core on shared vectors, its kappa gate follows rwbr_control's rules, its frames are
+the Python core on shared vectors, its kappa gate follows rwbr_control.kappa_hold, its frames are
 byte-identical to pymavlink's, its receiver refuses bad frames, and its watchdog zeroes the
 torque when commands stop."""
 
@@ -10,7 +10,7 @@ import random
 
 import pytest
 
-from msg_defs.conversions import GainCorrection
+from rwbr_control.kappa_hold import KappaHold
 from rwbr_control.tsmc import KappaBounds, Tsmc
 from rwbr_hw.firmware import BoardConfig, BoardIO, BoardLib, CBoard, Kappa, build, tsmc_config
 from rwbr_hw.link import (
@@ -112,8 +112,9 @@ def test_kappa_gate_follows_rwbr_control(lib):
         k = (rng.uniform(-1, 1), rng.uniform(-1, 1))
         use = rng.random() < 0.9
         got, valid = lib.kappa_at(Kappa(1, stamp_us, k, h), cfg, use, now_us)
-        g = GainCorrection(stamp_us * 1000, k[0], k[1], h)
-        want = use and not g.expired(now_us * 1000) and KappaBounds().contains(k)
+        hold = KappaHold(KappaBounds())
+        hold.offer(stamp_us * 1000, k, h)
+        want = use and hold.at(now_us * 1000)[1]
         assert valid == want
         assert got == (k if want else (0.0, 0.0))
     assert lib.kappa_at(Kappa(0, 0, (0.1, 0.1), 1.0), cfg, True, 0) == ((0.0, 0.0), False)
