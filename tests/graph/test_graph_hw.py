@@ -155,7 +155,7 @@ def test_loss_jitter_and_reboot(tmp_path):
     assert int(v["resyncs"]) == 1, v
     assert float(v["last_resync_delay_s"]) <= 0.5, v  # first sample of the new boot -> synced
     assert float(v["last_resync_gap_s"]) <= 0.5, v  # no state published for at most this
-    assert int(v["rx_rejected_out_of_order"]) > 0, v  # the jitter reordered datagrams
+    assert int(v["frames_late"]) > 0, v  # the jitter reordered datagrams (accounted as late)
     lost = int(v["frames_lost"])
     # frames the bridge cannot see as gaps: before the first sync, at the end of each session
     assert abs(lost - b["up_dropped"]) <= 8, (lost, b["up_dropped"], v)
