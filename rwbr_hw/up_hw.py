@@ -126,9 +126,10 @@ class HwPlan:
             "robot_port": hw.robot[1],
             "listen_host": hw.listen[0],
             "listen_port": hw.listen[1],
-            "key_file": str(self.key_file) if self.key_file else "",
             "allow_unsigned": self.key_file is None,
         }
+        if self.key_file is not None:  # (rcl cannot parse an empty value: leave the default)
+            bridge["key_file"] = str(self.key_file)
         if "rt_priority" in sim:
             bridge["rt_priority"] = sim["rt_priority"]
         params["hil_bridge"] = {**bridge, **params.get("hil_bridge", {})}

@@ -292,3 +292,29 @@ def test_fuzz_receiver_refuses_every_hostile_datagram():
             assert not r.accepted or r.kind != "state", (r.reason, r.msg)
     assert real_n - real_ok <= 3  # the first samples confirm the session
     assert min(fuzz.sent.values()) > 1000, fuzz.sent  # every kind was tried
+
+
+def test_receiver_refuses_other_sources_absurd_values_and_unexpected_messages():
+    tx, clock = _tx()
+    limits = StateLimits(max_abs_phi=0.5, max_abs_phi_dot=5.0)
+    recv = BoardReceiver(_rx(), SessionTracker(confirm=1), limits, BOARD)
+    assert recv.accept(_state(tx, t_us=1), ("127.0.0.1", 47002), 0).reason == "source"
+    assert recv.accept(_state(tx, t_us=1), ("127.0.0.2", 47001), 0).reason == "source"
+    clock[0] += 1
+    assert recv.accept(_state(tx, t_us=1, phi=0.6), BOARD, 0).reason == "absurd"  # a limit
+    clock[0] += 1
+    assert recv.accept(_state(tx, t_us=1, phi_dot=-2e30), BOARD, 0).reason == "absurd"
+    clock[0] += 1
+    ok = recv.accept(_state(tx, t_us=1, phi=0.4), BOARD, 0)
+    assert ok.accepted and ok.first_of_session
+    clock[0] += 1
+    cmd = tx.pack(tx.encoder.rwbr_torque_cmd_encode(1, 7, 0.1))  # the board never sends one
+    assert recv.accept(cmd, BOARD, 1).reason == "unexpected_message"
+    tel = [0.0] * 12
+    clock[0] += 1
+    t = tx.pack(tx.encoder.rwbr_control_telemetry_encode(2, 7, *tel, 0, 0))
+    assert recv.accept(t, BOARD, 2).reason == "unexpected_message"  # plant split: not expected
+    loose = BoardReceiver(_rx(), SessionTracker(), limits, BOARD, check_source_port=False)
+    assert loose.accept(_state(tx, t_us=9), ("127.0.0.1", 50000), 0).reason == "syncing"
+    with pytest.raises(ValueError, match="max_abs_tau must be finite and > 0"):
+        StateLimits(max_abs_tau=0.0)
