@@ -19,6 +19,7 @@ from msg_defs.topics import (
     WHEEL_STATE,
     QosSpec,
     TopicSpec,
+    clock_topic,
     topic_by_name,
 )
 
@@ -36,5 +37,6 @@ __all__ = [
     "WHEEL_STATE",
     "QosSpec",
     "TopicSpec",
+    "clock_topic",
     "topic_by_name",
 ]

@@ -166,6 +166,13 @@ TOPICS: tuple[TopicSpec, ...] = (
 )
 
 
+def clock_topic(namespace: str) -> str:
+    """The sim-time clock of graph ``namespace``: /clock for the default graph (what every ROS
+    tool expects), /NS/clock for another one, so graphs on one domain keep their own time."""
+    ns = namespace.strip("/")
+    return CLOCK.name if ns == DEFAULT_NAMESPACE else f"/{ns}{CLOCK.name}"
+
+
 def topic_by_name(name: str) -> TopicSpec:
     """Return the spec of topic ``name``; raise KeyError naming the known topics otherwise."""
     for spec in TOPICS:

@@ -26,7 +26,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from msg_defs import DEFAULT_NAMESPACE, DIAGNOSTICS, TopicSpec
+from msg_defs import CLOCK, DEFAULT_NAMESPACE, DIAGNOSTICS, TopicSpec, clock_topic
 from msg_defs.qos import to_rclpy, to_yaml_dict
 from rwbr_bag.topics import select_topics
 from rwbr_bag.writer import DEFAULT_CHUNK_SIZE, DEFAULT_FLUSH_PERIOD_S, BagWriter
@@ -106,7 +106,7 @@ class Recorder:
         self.namespaces: set[str] = set()
         own = node.get_namespace().strip("/") or DEFAULT_NAMESPACE
         for spec in options.topics:
-            if spec.is_global:
+            if spec.is_global and spec is not CLOCK:
                 self._subscribe(spec, spec.name)
         for ns in options.namespaces or (own,):
             self.add_namespace(ns)
@@ -145,7 +145,9 @@ class Recorder:
             return
         self.namespaces.add(ns)
         for spec in self.options.topics:
-            if not spec.is_global:
+            if spec is CLOCK:  # each graph on sim time has its own (rwbr: the global /clock)
+                self._subscribe(spec, clock_topic(ns))
+            elif not spec.is_global:
                 self._subscribe(spec, spec.in_namespace(ns))
 
     def discover_namespaces(self) -> None:

@@ -9,6 +9,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from msg_defs import DEFAULT_NAMESPACE
 from rwbr_control.modes import MODES
 from rwbr_tools.up.options import RESTARTABLE
 
@@ -57,6 +58,25 @@ def register(subparsers: Any) -> None:
     p.add_argument("--log-dir", type=Path, default=None, help="node logs (default: a tmp dir)")
     p.add_argument("--no-status", action="store_true", help="no live status line")
     p.add_argument(
+        "--namespace",
+        default=DEFAULT_NAMESPACE,
+        metavar="NS",
+        help="the graph's namespace: its topics are /NS/imu, ... (default: rwbr)",
+    )
+    p.add_argument(
+        "--robots",
+        type=int,
+        default=1,
+        metavar="N",
+        help="run N independent graphs (namespaces rwbr1 ... rwbrN, each with its own learner) "
+        "on one domain; --record records all of them in one bag",
+    )
+    p.add_argument(
+        "--external-recorder",
+        action="store_true",
+        help="a recorder started elsewhere records this graph: wait for it before t = 0",
+    )
+    p.add_argument(
         "--restart",
         action="append",
         default=[],
@@ -78,6 +98,11 @@ def run(args: argparse.Namespace) -> int:
     from rwbr_tools.up.options import UpOptions
     from rwbr_tools.up.run import run_up
 
+    if args.robots != 1:
+        from rwbr_tools.up.fleet import run_fleet
+
+        return run_fleet(args)
+
     try:
         opts = UpOptions(
             case=args.case,
@@ -94,6 +119,8 @@ def run(args: argparse.Namespace) -> int:
             params_files=args.params_file,
             rt_priority=args.rt_priority,
             restart=tuple(args.restart),
+            namespace=args.namespace,
+            external_recorder=args.external_recorder,
             save_period=args.save_period,
         )
     except ValueError as exc:

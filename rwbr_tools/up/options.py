@@ -9,7 +9,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from msg_defs import CLOCK, DEFAULT_NAMESPACE
+from msg_defs import CLOCK, DEFAULT_NAMESPACE, clock_topic
 from rwbr_common.ros_params import ros_args
 from rwbr_control.modes import MODES
 
@@ -39,6 +39,7 @@ class UpOptions:
     sim_rate: float = 0.0  # 0: 200 Hz in real time, control_hz on sim time
     rt_priority: int = 50  # SCHED_FIFO of plant_sim and tsmc_controller in real time (0: off)
     record: Path | None = None
+    external_recorder: bool = False  # a recorder outside this run records the graph: wait for it
     json_path: Path | None = None
     domain_id: int | None = None
     status: bool = True
@@ -80,14 +81,15 @@ class UpOptions:
 def node_params(opts: UpOptions, log_dir: Path) -> dict[str, dict[str, Any]]:
     """The ROS parameters ``rwbr up`` gives each node."""
     sim_t = opts.on_sim_time
+    recorders = int(opts.record is not None) + int(opts.external_recorder)
     sim: dict[str, Any] = {
         "disturbance.case": opts.case,
         "duration": opts.duration,
         "rate_hz": opts.sim_rate or (opts.control_hz if sim_t else 200.0),
         "publish_clock": sim_t,
         # hold t = 0 until controller (+ recorder) and the monitor (+ recorder) have matched
-        "wait_subscribers": 1 + (opts.record is not None),
-        "wait_telemetry_subscribers": 1 + (opts.record is not None),
+        "wait_subscribers": 1 + recorders,
+        "wait_telemetry_subscribers": 1 + recorders,
     }
     if sim_t:
         sim.update(
@@ -122,8 +124,8 @@ def graph_remaps(opts: UpOptions) -> list[str]:
     """``-r`` arguments that put a node into the graph's namespace; a graph outside the default
     namespace on sim time gets its own /NS/clock, so graphs on one domain keep their own time."""
     out = ["-r", f"__ns:=/{opts.namespace}"]
-    if opts.namespace != DEFAULT_NAMESPACE and opts.on_sim_time:
-        out += ["-r", f"{CLOCK.name}:=/{opts.namespace}{CLOCK.name}"]
+    if clock_topic(opts.namespace) != CLOCK.name and opts.on_sim_time:
+        out += ["-r", f"{CLOCK.name}:={clock_topic(opts.namespace)}"]
     return out
 
 
