@@ -13,7 +13,8 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Protocol
 
-from rwbr_control.tsmc import ControlOutput
+from rwbr_control.tsmc import ControlOutput, KappaBounds, TsmcGains
+from rwbr_learner.config import LearnerConfig
 
 #: Telemetry fields a learner needs (a subset of msg_defs.fields.CONTROL_FIELDS).
 SAMPLE_FIELDS: tuple[str, ...] = (
@@ -162,25 +163,66 @@ class SampleGate:
         return True
 
 
-class NullLearner:
+class LearnerBase:
+    """What every learner core shares: its settings, the construction, ``reset`` of the common
+    state (sample gate, iteration count, last sample) and ``observe`` through the gate.
+
+    A subclass adds its own state in ``reset`` (calling ``super().reset()`` first), keeps what it
+    needs of an admitted sample in ``_take`` and implements ``tick`` (and ``improve`` where it
+    defers heavy work), ``state_dict`` and ``load_state_dict``.
+    """
+
+    mode = ""
+
+    def __init__(
+        self,
+        cfg: LearnerConfig | None = None,
+        *,
+        gains: TsmcGains | None = None,
+        bounds: KappaBounds | None = None,
+        q_diag: tuple[float, float] = (1.0, 1.0),
+        r: float = 1.0,
+        dt: float = 0.04,
+    ) -> None:
+        self.cfg = cfg if cfg is not None else LearnerConfig()
+        self.gains = gains if gains is not None else TsmcGains()
+        self.bounds = bounds if bounds is not None else KappaBounds()
+        self.q_diag = q_diag
+        self.r = r
+        self.dt = dt
+        self.reset()
+
+    def reset(self) -> None:
+        """Forget everything learned and seen."""
+        self.gate = SampleGate()
+        self.last: ControlSample | None = None
+        self.iteration = 0
+        self.residual = math.nan
+        self.last_update_ms = 0.0
+
+    def observe(self, sample: ControlSample) -> bool:
+        """Admit a finite, newer sample (else count it and return False); keep it."""
+        if not self.gate.accept(sample):
+            return False
+        self.last = sample
+        self._take(sample)
+        return True
+
+    def _take(self, sample: ControlSample) -> None:
+        """Keep what this learner needs of an admitted sample (default: only ``last``)."""
+
+    def improve(self) -> None:
+        """Heavy work deferred by the last tick (default: none, all work is in ``tick``)."""
+        return None
+
+
+class NullLearner(LearnerBase):
     """Plain TSMC: always kappa = 0. Used for mode ``tsmc`` so every mode has a learner."""
 
     mode = "tsmc"
 
-    def __init__(self) -> None:
-        self.gate = SampleGate()
-
-    def observe(self, sample: ControlSample) -> bool:
-        return self.gate.accept(sample)
-
     def tick(self, t: float) -> LearnerOutput:
         return LearnerOutput((0.0, 0.0), {"t": t, "samples_rejected": float(self.gate.rejected)})
-
-    def improve(self) -> None:
-        return None
-
-    def reset(self) -> None:
-        self.gate = SampleGate()
 
     def state_dict(self) -> dict[str, list[float]]:
         return {}

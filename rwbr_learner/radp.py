@@ -36,14 +36,14 @@ from collections import deque
 import numpy as np
 
 from rwbr_control.tsmc import KappaBounds, TsmcGains
-from rwbr_learner.base import ControlSample, LearnerOutput, SampleGate
+from rwbr_learner.base import ControlSample, LearnerBase, LearnerOutput
 from rwbr_learner.bases import actor_basis, critic_basis, kappa_from_u_adp, u_adp_interval
 from rwbr_learner.config import LearnerConfig
 
 N_C, N_A = 6, 8
 
 
-class RadpLearner:
+class RadpLearner(LearnerBase):
     """RADP actor-critic with the paper's bases; see the module docstring."""
 
     def __init__(
@@ -62,42 +62,28 @@ class RadpLearner:
     ) -> None:
         if update not in ("irl", "paper"):
             raise ValueError(f"RadpLearner update must be 'irl' or 'paper', got {update!r}")
-        self.cfg = cfg
-        self.gains = gains
-        self.bounds = bounds
-        self.q_diag = q_diag
-        self.r = r
-        self.dt = dt
         self.update = update
         self.cost_on_total = cost_on_total
         self.constrained = constrained
         self.mode = mode
-        self.reset()
+        super().__init__(cfg, gains=gains, bounds=bounds, q_diag=q_diag, r=r, dt=dt)
 
     # --- Learner protocol -----------------------------------------------------------------
 
     def reset(self) -> None:
+        super().reset()
         self.w_c = np.zeros(N_C)
         self.w_a = np.zeros(N_A)
         self.rho = 0.0
         self.rng = np.random.default_rng(self.cfg.seed)
         self.pending: list[ControlSample] = []
-        self.last: ControlSample | None = None
         self.intervals: deque[tuple[float, list[ControlSample]]] = deque()
         self.ticks = 0
         self.last_refit = -math.inf
-        self.iteration = 0
-        self.residual = math.nan
-        self.gate = SampleGate()
         self.exploring = False
-        self.last_update_ms = 0.0
 
-    def observe(self, sample: ControlSample) -> bool:
-        if not self.gate.accept(sample):
-            return False
+    def _take(self, sample: ControlSample) -> None:
         self.pending.append(sample)
-        self.last = sample
-        return True
 
     def tick(self, t: float) -> LearnerOutput:
         t0 = time.perf_counter()
@@ -128,10 +114,6 @@ class RadpLearner:
             kappa = self.bounds.clamp(kappa)
         self.last_update_ms = (time.perf_counter() - t0) * 1e3
         return LearnerOutput(kappa, self._telemetry(t))
-
-    def improve(self) -> None:
-        """All of this learner's work happens in :meth:`tick`."""
-        return None
 
     def state_dict(self) -> dict[str, list[float]]:
         return {"w_c": self.w_c.tolist(), "w_a": self.w_a.tolist(), "rho": [self.rho]}

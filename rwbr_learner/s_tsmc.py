@@ -17,14 +17,14 @@ import time
 import numpy as np
 
 from rwbr_control.tsmc import KappaBounds, TsmcGains, odd_pow
-from rwbr_learner.base import ControlSample, LearnerOutput, SampleGate
+from rwbr_learner.base import ControlSample, LearnerBase, LearnerOutput
 from rwbr_learner.bases import kappa_from_u_adp, u_adp_interval
 from rwbr_learner.config import LearnerConfig
 
 GRID = 21
 
 
-class STsmcLearner:
+class STsmcLearner(LearnerBase):
     """S-TSMC: model-based heuristic dynamic programming on s (nominal-model prediction)."""
 
     mode = "s-tsmc"
@@ -38,27 +38,12 @@ class STsmcLearner:
         r: float = 1.0,
         dt: float = 0.04,
     ) -> None:
-        self.cfg = cfg
-        self.gains = gains
-        self.bounds = bounds
-        self.r = r
-        self.dt = dt
-        self.reset()
+        super().__init__(cfg, gains=gains, bounds=bounds, r=r, dt=dt)
 
     def reset(self) -> None:
+        super().reset()
         self.w = np.array([1.0, 0.0])
-        self.last: ControlSample | None = None
         self.prev: ControlSample | None = None
-        self.gate = SampleGate()
-        self.iteration = 0
-        self.residual = math.nan
-        self.last_update_ms = 0.0
-
-    def observe(self, sample: ControlSample) -> bool:
-        if not self.gate.accept(sample):
-            return False
-        self.last = sample
-        return True
 
     @staticmethod
     def _basis(s: float) -> np.ndarray:
@@ -106,10 +91,6 @@ class STsmcLearner:
                 "samples_rejected": float(self.gate.rejected),
             },
         )
-
-    def improve(self) -> None:
-        """All of this learner's work happens in :meth:`tick`."""
-        return None
 
     def state_dict(self) -> dict[str, list[float]]:
         return {"w": self.w.tolist()}
