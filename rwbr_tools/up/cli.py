@@ -103,6 +103,9 @@ def run(args: argparse.Namespace) -> int:
     from rwbr_tools.up.run import run_up
 
     if args.robots != 1:
+        if args.plant != "sim":
+            print("rwbr up: --robots N runs simulated robots (--plant sim) only", file=sys.stderr)
+            return 2
         from rwbr_tools.up.fleet import run_fleet
 
         return run_fleet(args)

@@ -209,6 +209,8 @@ def test_keygen_and_board_options(tmp_path):
     assert r.returncode == 2 and "--key-file" in r.stderr
     r = rwbr("up", "--emulate")
     assert r.returncode == 2 and "need --plant hw" in r.stderr
+    r = rwbr("up", "--plant", "hw", "--emulate", "--robots", "2")
+    assert r.returncode == 2 and "--plant sim) only" in r.stderr
 
 
 def test_hw_launch_file_names_real_executables_and_params():
