@@ -46,10 +46,17 @@ def test_two_robots_on_one_domain_no_cross_talk(tmp_path):
         assert robot["V_c"] == pytest.approx(ref.V_c, rel=0.02), (robot["namespace"], ref.V_c)
     with AnyReader([bag]) as reader:
         counts = {c.topic: c.msgcount for c in reader.connections}
+        stamps: dict[str, set[int]] = {}
+        for conn, _t, raw in reader.messages():
+            if conn.topic.endswith(CONTROL_TELEMETRY.relative):
+                st = reader.deserialize(raw, conn.msgtype).header.stamp
+                stamps.setdefault(conn.topic, set()).add(st.sec * 10**9 + st.nanosec)
     for ns in ("rwbr1", "rwbr2"):
-        # one telemetry message per control period of this graph only (12 s at 50 Hz)
-        n = counts[CONTROL_TELEMETRY.in_namespace(ns)]
-        assert 600 <= n <= 603, (ns, n)
-        assert counts[IMU.in_namespace(ns)] >= 600
+        # one telemetry sample per control period of this graph (12 s at 50 Hz); a few are
+        # re-sent by lockstep waits, but another graph's would double the count
+        topic = CONTROL_TELEMETRY.in_namespace(ns)
+        assert len(stamps[topic]) in (600, 601), (ns, len(stamps[topic]))
+        assert counts[topic] < 1.2 * 601, (ns, counts[topic])
+        assert 600 <= counts[IMU.in_namespace(ns)] < 1.2 * 601
         assert f"/{ns}/clock" in counts
     assert not any(t.startswith("/rwbr/") for t in counts), sorted(counts)
