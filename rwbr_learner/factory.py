@@ -36,6 +36,17 @@ class LearnerConfig:
     switch_margin: float = 0.01  # adp: switch policy only if it is this much (relative) better
     safety_x1: tuple[float, float] = (0.25, 0.45)  # rad: kappa floor rises to 0 over this |x1|
     safety_kappa: float = 0.0  # adp: the kappa floor's value at safety_x1[1] and beyond
+    model_gain: float = 0.0  # adp: half-width of the input-gain hypotheses beta of the replay
+    model_gravity: float = 0.0  # adp: 1/s^2, half-width of the gravity hypotheses gamma
+    gravity_fit: float = 0.0  # adp: s, moving average of the gravity-mismatch fit (0: off)
+    gravity_shrink: float = 1e-3  # adp: rad^2, shrinks the fit to 0 when the robot did not lean
+    model_gravity_max: float = 15.0  # adp: 1/s^2, the largest gravity mismatch fitted
+    lean_x1: float = 0.1
+    lean_fraction: float = 0.6
+    gravity_keep: bool = True
+    robust: str = "max"  # adp: nominal, max or mean relative regret over the hypotheses
+    memory: int = 1  # adp: policy evaluations (refits) a candidate's score is pooled over
+    memory_rule: str = "max"  # adp: pool the relative regrets by max or mean
     fall_angle: float = 1.0471975511965976  # rad: replayed |x1| past this costs infinity
     ridge: float = 1e-3  # Tikhonov regularisation of every least-squares fit
     max_weight_norm: float = 1e3  # weights are scaled back to this norm (boundedness)

@@ -61,8 +61,15 @@ class ReplayRun:
         r: float,
         fall_angle: float,
         floor: tuple[float, float, float, float] | None = None,
+        model: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None = None,
     ) -> None:
         c = theta.shape[0]
+        #: model hypotheses (beta, gamma per column; u and sin x1 recorded per step): the replay
+        #: adds beta (u - u_rec) + gamma (sin x1 - sin x1_rec) to the recorded d*
+        self.model = None
+        if model is not None:
+            beta, gamma, u_rec, s_rec = model
+            self.model = (np.asarray(beta, float), np.asarray(gamma, float), list(u_rec), list(s_rec))
         #: the learner's safety floor (x1_lo, x1_hi, kappa_lo, kappa_hi), replayed as applied
         self.floor = floor
         self.theta = theta
@@ -99,7 +106,9 @@ class ReplayRun:
         q1w, q2w = self.q_diag
         x1, x2, env, kap, cost, peak = self.x1, self.x2, self.env, self.kap, self.cost, self.peak
         pending = self.pending
-        abs_, maximum, copysign, sqrt = np.abs, np.maximum, np.copysign, np.sqrt
+        abs_, maximum, copysign, sqrt, sin = np.abs, np.maximum, np.copysign, np.sqrt, np.sin
+        model = self.model
+        d = self.d
         end = min(len(self.d), self.k + steps)
         for k in range(self.k, end):
             if pending is not None:
@@ -117,7 +126,11 @@ class ReplayRun:
                     f0, f1, k0, k1 = self.floor
                     w = np.clip((ax1 - f0) / (f1 - f0), 0.0, 1.0)
                     pending = maximum(pending, k0 + (k1 - k0) * w)
-            x2n = x2 + dt * (u + self.d[k])
+            if model is None:
+                x2n = x2 + dt * (u + d[k])
+            else:
+                beta, gamma, u_rec, s_rec = model
+                x2n = x2 + dt * (u + d[k] + beta * (u - u_rec[k]) + gamma * (sin(x1) - s_rec[k]))
             cost = cost + (q1w * x1 * x1 + q2w * x2 * x2 + r * u * u) * dt
             x1 = x1 + 0.5 * dt * (x2 + x2n)
             x2 = x2n

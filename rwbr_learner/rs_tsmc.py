@@ -42,6 +42,29 @@ BREAKPOINTS: tuple[tuple[float, float], ...] = ((0.05, 0.3), (0.2, 0.8), (0.6, 1
 LEVELS: int = 5  # kappa levels per gain across K
 
 
+def model_hypotheses(cfg: LearnerConfig) -> np.ndarray:
+    """(beta, gamma) rows: the nominal model (0, 0) first, then the box corners."""
+    b, g = cfg.model_gain, cfg.model_gravity
+    rows = [(0.0, 0.0)]
+    if b > 0.0 or g > 0.0:
+        rows += [(sb * b, sg * g) for sb in (-1.0, 1.0) for sg in (-1.0, 1.0)]
+    return np.array(rows, dtype=float)
+
+
+def robust_regret(costs: np.ndarray, rule: str) -> np.ndarray:
+    """Relative regret of every column (cost over the best cost under the same hypothesis),
+    combined over the hypotheses (rows) by ``rule``: nominal (first row only), max or mean."""
+    with np.errstate(invalid="ignore", divide="ignore"):
+        best = np.min(costs, axis=1, keepdims=True)
+        ratio = costs / best
+    ratio[~np.isfinite(costs)] = np.inf
+    ok = np.isfinite(best[:, 0]) & (best[:, 0] > 0)
+    if rule == "nominal" or not np.any(ok):
+        return ratio[0]
+    ratio = ratio[ok]
+    return np.max(ratio, axis=0) if rule == "max" else np.mean(ratio, axis=0)
+
+
 def candidate_grid(bounds: KappaBounds) -> np.ndarray:
     """Actor parameters theta = (lo, hi, e0, e1), lo <= hi, lo and hi on a grid inside K."""
     kmin = max(bounds.k_min)
@@ -75,6 +98,7 @@ class ReplayPolicyIteration:
         self.r = r
         self.dt = dt
         self.grid = candidate_grid(bounds)
+        self.hyp = model_hypotheses(cfg)
         self.reset()
 
     # --- Learner protocol -----------------------------------------------------------------
@@ -93,6 +117,8 @@ class ReplayPolicyIteration:
         self._job_data: tuple[np.ndarray, ...] = ()
         self.gate = SampleGate()
         self.last_cost = math.nan
+        self.regret_hist: deque[np.ndarray] = deque()
+        self.gamma = 0.0
         self.improvement = 0.0
         self.w_c = np.zeros(7)
         self.residual = math.nan
@@ -209,7 +235,23 @@ class ReplayPolicyIteration:
         n_tail = round(self.cfg.tail / dt_c)
         recent = float(np.mean(d_star[-max(1, round(0.2 / dt_c)) :]))
         d_star = np.concatenate((d_star, np.full(n_tail, recent)))
-        cand = np.vstack((self.grid, self.theta[None, :]))
+        m = max(1, round(0.2 / dt_c))
+        u_rec = np.concatenate((u[:-1], np.full(n_tail, float(np.mean(u[-m - 1 : -1])))))
+        sx = np.sin(x1)
+        s_rec = np.concatenate((sx[:-1], np.full(n_tail, float(np.mean(sx[-m - 1 : -1])))))
+        base = np.vstack((self.grid, self.theta[None, :]))
+        if self.cfg.gravity_fit > 0.0:
+            g = self._fit_gravity(d_star[: len(u) - 1], sx[:-1], dt_c, x1[:-1])
+            self.gamma = max(self.gamma, g) if self.cfg.gravity_keep else g
+            if self.cfg.robust == "fit":
+                self.hyp = np.array([[0.0, self.gamma]])
+            else:
+                self.hyp = np.array([[0.0, 0.0], [0.0, self.gamma]])
+        nh, nc = len(self.hyp), len(base)
+        cand = np.tile(base, (nh, 1))
+        beta = np.repeat(self.hyp[:, 0], nc)
+        gamma = np.repeat(self.hyp[:, 1], nc)
+        model = (beta, gamma, u_rec, s_rec) if np.any(self.hyp != 0.0) else None
         # The evaluation is spread over ``eval_chunks`` learner ticks (same data snapshot), so
         # that no single tick of the 25 Hz loop carries the whole replay.
         self._job = ReplayRun(
@@ -226,6 +268,7 @@ class ReplayPolicyIteration:
             self.r,
             self.cfg.fall_angle,
             self._floor_spec(),
+            model,
         )
         self._job_steps = math.ceil(len(d_star) / self.cfg.eval_chunks)
         self._job_data = (t, x1, x2, u)
@@ -239,27 +282,56 @@ class ReplayPolicyIteration:
         if not job.done:
             return
         self._job = None
-        self._select(job.costs())
+        self._select(job.costs().reshape(len(self.hyp), -1))
         self._fit_critic(*self._job_data)
 
     def _select(self, all_costs: np.ndarray) -> None:
-        """Pick the policy from the replayed costs (last entry: the current policy)."""
-        costs, current = all_costs[:-1], all_costs[-1]
+        """Pick the policy from the replayed costs (rows: model hypotheses; last column: the
+        current policy)."""
+        regret = robust_regret(all_costs, self.cfg.robust)
+        self.regret_hist.append(regret[:-1])
+        while len(self.regret_hist) > self.cfg.memory:
+            self.regret_hist.popleft()
+        hist = np.array(self.regret_hist)
+        if self.cfg.memory_rule == "max":
+            score = np.max(hist, axis=0)
+        else:
+            score = np.mean(hist, axis=0)
         cand = self.grid
+        same = np.flatnonzero(np.all(cand == self.theta[None, :], axis=1))
+        current = float(score[same[0]]) if same.size else float(regret[-1])
         # Robustness prior for ties (a window without large |s| says nothing about hi): prefer
         # the candidate whose gains rise more when |s| grows.
-        score = costs * (1.0 + 1e-3 * (self.bounds.k_max[0] - cand[:, 1]) + 1e-4 * cand[:, 2])
-        best = int(np.argmin(score))
-        if np.isfinite(costs[best]) and (
-            not np.isfinite(current) or costs[best] < current * (1.0 - self.cfg.switch_margin)
+        tie = score * (1.0 + 1e-3 * (self.bounds.k_max[0] - cand[:, 1]) + 1e-4 * cand[:, 2])
+        best = int(np.argmin(tie))
+        nominal = all_costs[0]
+        if np.isfinite(score[best]) and (
+            not np.isfinite(current) or score[best] < current * (1.0 - self.cfg.switch_margin)
         ):
-            self.improvement = float(1.0 - costs[best] / current) if np.isfinite(current) else 1.0
+            self.improvement = float(1.0 - score[best] / current) if np.isfinite(current) else 1.0
             self.theta = cand[best].copy()
-            self.last_cost = float(costs[best])
+            self.last_cost = float(nominal[best])
         else:
             self.improvement = 0.0
-            self.last_cost = float(current)
+            self.last_cost = float(nominal[-1])
         self.iteration += 1
+
+    def _fit_gravity(
+        self, d_star: np.ndarray, sin_x1: np.ndarray, dt: float, x1: np.ndarray
+    ) -> float:
+        """The slow part of d* that follows sin x1 (a gravity mismatch), fitted on moving
+        averages over ``gravity_fit`` seconds (which drown the disturbance's fast part), shrunk
+        to 0 when the robot did not lean, and kept inside [0, model_gravity_max]."""
+        n = max(1, round(self.cfg.gravity_fit / dt))
+        lean = max(np.mean(x1 > self.cfg.lean_x1), np.mean(x1 < -self.cfg.lean_x1))
+        if len(d_star) <= n or lean < self.cfg.lean_fraction:
+            return 0.0
+        cd = np.concatenate(([0.0], np.cumsum(d_star)))
+        cs = np.concatenate(([0.0], np.cumsum(sin_x1)))
+        ld = (cd[n:] - cd[:-n]) / n
+        ls = (cs[n:] - cs[:-n]) / n
+        g = float(np.dot(ld, ls) / (np.dot(ls, ls) + self.cfg.gravity_shrink * len(ls)))
+        return min(self.cfg.model_gravity_max, max(0.0, g))
 
     def _env_at(self, t0: float) -> float:
         best = 0.0
@@ -310,4 +382,5 @@ class ReplayPolicyIteration:
             "theta_e1": float(self.theta[3]),
             "replay_cost": self.last_cost,
             "improvement": self.improvement,
+            "gravity": self.gamma,
         }
