@@ -34,19 +34,14 @@ class LearnerConfig:
     env_tau: float = 0.2  # s: time constant of the |s| envelope the adp actor schedules on
     eval_chunks: int = 4  # adp: learner ticks one policy evaluation is spread over
     switch_margin: float = 0.01  # adp: switch policy only if it is this much (relative) better
-    safety_x1: tuple[float, float] = (0.25, 0.45)  # rad: kappa floor rises to 0 over this |x1|
+    safety_x1: tuple[float, float] = (0.35, 0.55)  # rad: kappa floor rises to 0 over this |x1|
     safety_kappa: float = 0.0  # adp: the kappa floor's value at safety_x1[1] and beyond
-    model_gain: float = 0.0  # adp: half-width of the input-gain hypotheses beta of the replay
-    model_gravity: float = 0.0  # adp: 1/s^2, half-width of the gravity hypotheses gamma
-    gravity_fit: float = 0.0  # adp: s, moving average of the gravity-mismatch fit (0: off)
-    gravity_shrink: float = 1e-3  # adp: rad^2, shrinks the fit to 0 when the robot did not lean
-    model_gravity_max: float = 15.0  # adp: 1/s^2, the largest gravity mismatch fitted
-    lean_x1: float = 0.1
-    lean_fraction: float = 0.6
-    gravity_keep: bool = True
-    robust: str = "max"  # adp: nominal, max or mean relative regret over the hypotheses
-    memory: int = 1  # adp: policy evaluations (refits) a candidate's score is pooled over
-    memory_rule: str = "max"  # adp: pool the relative regrets by max or mean
+    memory: int = 3  # adp: a candidate scores its worst regret over this many evaluations
+    gravity_fit: float = 4.0  # adp: s, moving average of the gravity-mismatch fit (0: off)
+    lean_x1: float = 0.1  # rad: |x1| beyond which a sample counts as leaning
+    lean_fraction: float = 0.3  # adp: fit gravity only if this share of the window leans one way
+    gravity_shrink: float = 1e-3  # adp: rad^2, ridge that shrinks the gravity fit towards 0
+    gravity_max: float = 15.0  # adp: 1/s^2, the largest gravity mismatch the fit may return
     fall_angle: float = 1.0471975511965976  # rad: replayed |x1| past this costs infinity
     ridge: float = 1e-3  # Tikhonov regularisation of every least-squares fit
     max_weight_norm: float = 1e3  # weights are scaled back to this norm (boundedness)
@@ -63,6 +58,8 @@ class LearnerConfig:
             "max_weight_norm",
             "env_tau",
             "refit_period",
+            "lean_x1",
+            "gravity_max",
         )
         for name in positive:
             v = getattr(self, name)
@@ -76,7 +73,19 @@ class LearnerConfig:
             raise ValueError(f"learner eval_chunks must be >= 1, got {self.eval_chunks!r}")
         if self.pi_iterations < 1:
             raise ValueError(f"learner pi_iterations must be >= 1, got {self.pi_iterations!r}")
-        for name in ("warmup", "tail", "env_tau", "switch_margin", "fall_angle"):
+        if self.memory < 1:
+            raise ValueError(f"learner memory must be >= 1, got {self.memory!r}")
+        if not (0.0 < self.lean_fraction <= 1.0):
+            raise ValueError(f"learner lean_fraction must be in (0, 1], got {self.lean_fraction!r}")
+        for name in (
+            "warmup",
+            "tail",
+            "env_tau",
+            "switch_margin",
+            "fall_angle",
+            "gravity_fit",
+            "gravity_shrink",
+        ):
             v = getattr(self, name)
             if not (math.isfinite(v) and v >= 0):
                 raise ValueError(f"learner {name} must be finite and >= 0, got {v!r}")

@@ -69,7 +69,12 @@ class ReplayRun:
         self.model = None
         if model is not None:
             beta, gamma, u_rec, s_rec = model
-            self.model = (np.asarray(beta, float), np.asarray(gamma, float), list(u_rec), list(s_rec))
+            self.model = (
+                np.asarray(beta, float),
+                np.asarray(gamma, float),
+                list(u_rec),
+                list(s_rec),
+            )
         #: the learner's safety floor (x1_lo, x1_hi, kappa_lo, kappa_hi), replayed as applied
         self.floor = floor
         self.theta = theta

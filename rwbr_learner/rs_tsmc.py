@@ -42,27 +42,14 @@ BREAKPOINTS: tuple[tuple[float, float], ...] = ((0.05, 0.3), (0.2, 0.8), (0.6, 1
 LEVELS: int = 5  # kappa levels per gain across K
 
 
-def model_hypotheses(cfg: LearnerConfig) -> np.ndarray:
-    """(beta, gamma) rows: the nominal model (0, 0) first, then the box corners."""
-    b, g = cfg.model_gain, cfg.model_gravity
-    rows = [(0.0, 0.0)]
-    if b > 0.0 or g > 0.0:
-        rows += [(sb * b, sg * g) for sb in (-1.0, 1.0) for sg in (-1.0, 1.0)]
-    return np.array(rows, dtype=float)
-
-
-def robust_regret(costs: np.ndarray, rule: str) -> np.ndarray:
-    """Relative regret of every column (cost over the best cost under the same hypothesis),
-    combined over the hypotheses (rows) by ``rule``: nominal (first row only), max or mean."""
-    with np.errstate(invalid="ignore", divide="ignore"):
-        best = np.min(costs, axis=1, keepdims=True)
-        ratio = costs / best
-    ratio[~np.isfinite(costs)] = np.inf
-    ok = np.isfinite(best[:, 0]) & (best[:, 0] > 0)
-    if rule == "nominal" or not np.any(ok):
-        return ratio[0]
-    ratio = ratio[ok]
-    return np.max(ratio, axis=0) if rule == "max" else np.mean(ratio, axis=0)
+def relative_regret(costs: np.ndarray) -> np.ndarray:
+    """Replayed cost of every candidate over the best one of the same replay (1 = the best;
+    infinity for one that fell), so that windows of different disturbance weigh alike."""
+    finite = costs[np.isfinite(costs)]
+    best = float(np.min(finite)) if finite.size else math.inf
+    if not (math.isfinite(best) and best > 0.0):
+        return np.where(np.isfinite(costs), 1.0, np.inf)
+    return np.where(np.isfinite(costs), costs / best, np.inf)
 
 
 def candidate_grid(bounds: KappaBounds) -> np.ndarray:
@@ -98,7 +85,6 @@ class ReplayPolicyIteration:
         self.r = r
         self.dt = dt
         self.grid = candidate_grid(bounds)
-        self.hyp = model_hypotheses(cfg)
         self.reset()
 
     # --- Learner protocol -----------------------------------------------------------------
@@ -180,6 +166,7 @@ class ReplayPolicyIteration:
             "theta": self.theta.tolist(),
             "w_c": self.w_c.tolist(),
             "iteration": [float(self.iteration)],
+            "gravity": [float(self.gamma)],
         }
 
     def load_state_dict(self, state: dict[str, list[float]]) -> None:
@@ -195,6 +182,10 @@ class ReplayPolicyIteration:
         if "w_c" in state:
             self.w_c = np.asarray(state["w_c"], dtype=float)
         self.iteration = int(state.get("iteration", [0])[0])
+        gamma = float(state.get("gravity", [0.0])[0])
+        if not (math.isfinite(gamma) and 0.0 <= gamma <= self.cfg.gravity_max):
+            raise ValueError(f"rs-tsmc gravity {gamma} must be in [0, {self.cfg.gravity_max}]")
+        self.gamma = gamma
 
     # --- internals ------------------------------------------------------------------------
 
@@ -233,25 +224,19 @@ class ReplayPolicyIteration:
         # Tail: d* held at its recent mean for ``tail`` seconds past the data, so that a policy
         # cannot look cheap by leaving the robot tilted at the window's end (truncation bias).
         n_tail = round(self.cfg.tail / dt_c)
-        recent = float(np.mean(d_star[-max(1, round(0.2 / dt_c)) :]))
-        d_star = np.concatenate((d_star, np.full(n_tail, recent)))
         m = max(1, round(0.2 / dt_c))
+        d_star = np.concatenate((d_star, np.full(n_tail, float(np.mean(d_star[-m:])))))
         u_rec = np.concatenate((u[:-1], np.full(n_tail, float(np.mean(u[-m - 1 : -1])))))
         sx = np.sin(x1)
         s_rec = np.concatenate((sx[:-1], np.full(n_tail, float(np.mean(sx[-m - 1 : -1])))))
-        base = np.vstack((self.grid, self.theta[None, :]))
+        cand = np.vstack((self.grid, self.theta[None, :]))
+        # Gravity mismatch gamma (eq. 4's d* holds (M - M_N) g sin(x1) / (J - I2), which the
+        # policy changes through x1): fitted where the data shows it, replayed as a model.
         if self.cfg.gravity_fit > 0.0:
             g = self._fit_gravity(d_star[: len(u) - 1], sx[:-1], dt_c, x1[:-1])
-            self.gamma = max(self.gamma, g) if self.cfg.gravity_keep else g
-            if self.cfg.robust == "fit":
-                self.hyp = np.array([[0.0, self.gamma]])
-            else:
-                self.hyp = np.array([[0.0, 0.0], [0.0, self.gamma]])
-        nh, nc = len(self.hyp), len(base)
-        cand = np.tile(base, (nh, 1))
-        beta = np.repeat(self.hyp[:, 0], nc)
-        gamma = np.repeat(self.hyp[:, 1], nc)
-        model = (beta, gamma, u_rec, s_rec) if np.any(self.hyp != 0.0) else None
+            self.gamma = max(self.gamma, g)  # a plant parameter: once seen, kept
+        gamma = np.full(len(cand), self.gamma)
+        model = (np.zeros(len(cand)), gamma, u_rec, s_rec) if self.gamma > 0.0 else None
         # The evaluation is spread over ``eval_chunks`` learner ticks (same data snapshot), so
         # that no single tick of the 25 Hz loop carries the whole replay.
         self._job = ReplayRun(
@@ -282,21 +267,19 @@ class ReplayPolicyIteration:
         if not job.done:
             return
         self._job = None
-        self._select(job.costs().reshape(len(self.hyp), -1))
+        self._select(job.costs())
         self._fit_critic(*self._job_data)
 
     def _select(self, all_costs: np.ndarray) -> None:
-        """Pick the policy from the replayed costs (rows: model hypotheses; last column: the
-        current policy)."""
-        regret = robust_regret(all_costs, self.cfg.robust)
+        """Pick the policy from the replayed costs (last entry: the current policy). A
+        candidate's score is its worst relative regret over the last ``memory`` evaluations,
+        so a policy that did badly on a recent window is not taken back at once (dithering
+        between a low-gain policy and the lean it causes on a plant with more gravity)."""
+        regret = relative_regret(all_costs)
         self.regret_hist.append(regret[:-1])
         while len(self.regret_hist) > self.cfg.memory:
             self.regret_hist.popleft()
-        hist = np.array(self.regret_hist)
-        if self.cfg.memory_rule == "max":
-            score = np.max(hist, axis=0)
-        else:
-            score = np.mean(hist, axis=0)
+        score = np.max(np.array(self.regret_hist), axis=0)
         cand = self.grid
         same = np.flatnonzero(np.all(cand == self.theta[None, :], axis=1))
         current = float(score[same[0]]) if same.size else float(regret[-1])
@@ -304,16 +287,15 @@ class ReplayPolicyIteration:
         # the candidate whose gains rise more when |s| grows.
         tie = score * (1.0 + 1e-3 * (self.bounds.k_max[0] - cand[:, 1]) + 1e-4 * cand[:, 2])
         best = int(np.argmin(tie))
-        nominal = all_costs[0]
         if np.isfinite(score[best]) and (
             not np.isfinite(current) or score[best] < current * (1.0 - self.cfg.switch_margin)
         ):
             self.improvement = float(1.0 - score[best] / current) if np.isfinite(current) else 1.0
             self.theta = cand[best].copy()
-            self.last_cost = float(nominal[best])
+            self.last_cost = float(all_costs[best])
         else:
             self.improvement = 0.0
-            self.last_cost = float(nominal[-1])
+            self.last_cost = float(all_costs[-1])
         self.iteration += 1
 
     def _fit_gravity(
@@ -321,7 +303,7 @@ class ReplayPolicyIteration:
     ) -> float:
         """The slow part of d* that follows sin x1 (a gravity mismatch), fitted on moving
         averages over ``gravity_fit`` seconds (which drown the disturbance's fast part), shrunk
-        to 0 when the robot did not lean, and kept inside [0, model_gravity_max]."""
+        to 0 when the robot did not lean, and kept inside [0, gravity_max]."""
         n = max(1, round(self.cfg.gravity_fit / dt))
         lean = max(np.mean(x1 > self.cfg.lean_x1), np.mean(x1 < -self.cfg.lean_x1))
         if len(d_star) <= n or lean < self.cfg.lean_fraction:
@@ -331,7 +313,7 @@ class ReplayPolicyIteration:
         ld = (cd[n:] - cd[:-n]) / n
         ls = (cs[n:] - cs[:-n]) / n
         g = float(np.dot(ld, ls) / (np.dot(ls, ls) + self.cfg.gravity_shrink * len(ls)))
-        return min(self.cfg.model_gravity_max, max(0.0, g))
+        return min(self.cfg.gravity_max, max(0.0, g))
 
     def _env_at(self, t0: float) -> float:
         best = 0.0
