@@ -16,9 +16,17 @@ radp_learner:
       eval_chunks: 4
       switch_margin: 0.01
       safety_x1:
-      - 0.25
-      - 0.45
+      - 0.35
+      - 0.55
       safety_kappa: 0.0
+      memory: 3
+      gravity_fit: 4.0
+      lean_x1: 0.1
+      lean_fraction:
+      - 0.3
+      - 0.7
+      gravity_shrink: 0.001
+      gravity_max: 15.0
       fall_angle: 1.0471975511965976
       ridge: 0.001
       max_weight_norm: 1000.0

@@ -39,7 +39,8 @@ class LearnerConfig:
     memory: int = 3  # adp: a candidate scores its worst regret over this many evaluations
     gravity_fit: float = 4.0  # adp: s, moving average of the gravity-mismatch fit (0: off)
     lean_x1: float = 0.1  # rad: |x1| beyond which a sample counts as leaning
-    lean_fraction: float = 0.3  # adp: fit gravity only if this share of the window leans one way
+    lean_fraction: tuple[float, float] = (0.3, 0.7)  # adp: share of the window leaning one way
+    # over which the gravity fit is weighed in from 0 to 1
     gravity_shrink: float = 1e-3  # adp: rad^2, ridge that shrinks the gravity fit towards 0
     gravity_max: float = 15.0  # adp: 1/s^2, the largest gravity mismatch the fit may return
     fall_angle: float = 1.0471975511965976  # rad: replayed |x1| past this costs infinity
@@ -75,8 +76,11 @@ class LearnerConfig:
             raise ValueError(f"learner pi_iterations must be >= 1, got {self.pi_iterations!r}")
         if self.memory < 1:
             raise ValueError(f"learner memory must be >= 1, got {self.memory!r}")
-        if not (0.0 < self.lean_fraction <= 1.0):
-            raise ValueError(f"learner lean_fraction must be in (0, 1], got {self.lean_fraction!r}")
+        f0, f1 = self.lean_fraction
+        if not (0.0 <= f0 < f1 <= 1.0):
+            raise ValueError(
+                f"learner lean_fraction must be 0 <= lo < hi <= 1, got {self.lean_fraction!r}"
+            )
         for name in (
             "warmup",
             "tail",

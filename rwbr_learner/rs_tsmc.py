@@ -306,14 +306,16 @@ class ReplayPolicyIteration:
         to 0 when the robot did not lean, and kept inside [0, gravity_max]."""
         n = max(1, round(self.cfg.gravity_fit / dt))
         lean = max(np.mean(x1 > self.cfg.lean_x1), np.mean(x1 < -self.cfg.lean_x1))
-        if len(d_star) <= n or lean < self.cfg.lean_fraction:
+        f0, f1 = self.cfg.lean_fraction
+        weight = min(1.0, max(0.0, (lean - f0) / (f1 - f0)))
+        if len(d_star) <= n or weight == 0.0:
             return 0.0
         cd = np.concatenate(([0.0], np.cumsum(d_star)))
         cs = np.concatenate(([0.0], np.cumsum(sin_x1)))
         ld = (cd[n:] - cd[:-n]) / n
         ls = (cs[n:] - cs[:-n]) / n
         g = float(np.dot(ld, ls) / (np.dot(ls, ls) + self.cfg.gravity_shrink * len(ls)))
-        return min(self.cfg.gravity_max, max(0.0, g))
+        return min(self.cfg.gravity_max, max(0.0, weight * g))
 
     def _env_at(self, t0: float) -> float:
         best = 0.0
