@@ -9,8 +9,11 @@ held over each control period) the learner reconstructs the sequence
 and evaluates V_c of eq. 11 for any candidate gain-correction policy by integrating eq. 4 driven
 by that recorded d* sequence, with the TSMC of eq. 5 in the loop and the learner's own hold and
 one-period delay. It never uses the plant model or its parameters: only eq. 4's structure (the
-nominal input gain 1 that the feedback transformation is designed to give) and data. Treating d*
-as exogenous ignores its small dependence on the policy (input-gain and gravity mismatch).
+nominal input gain 1 that the feedback transformation is designed to give) and data. Treated as
+exogenous, d* ignores its dependence on the policy (input-gain and gravity mismatch); ``model``
+adds a hypothesis (beta, gamma) per column: d* + beta (u - u_rec) + gamma (sin x1 - sin x1_rec),
+exact for a plant whose d* is beta u + gamma sin(x1) + an exogenous rest (the recorded policy is
+replayed exactly whatever the hypothesis).
 
 Everything is vectorised over candidates: one call evaluates all of them on the same data, which
 makes the comparison of policies nearly free of disturbance noise (common random numbers).

@@ -10,14 +10,20 @@ iteration -- but changes what the critic and the actor are:
 * Critic: V_c of eq. 11 of any candidate policy, evaluated on the last ``window`` seconds of
   recorded data by replaying the lumped disturbance d* of eq. 4 reconstructed from the samples
   (``rwbr_learner.replay``). All candidates see the same recorded d*, so their comparison is
-  free of disturbance noise, and no exploration is needed. For reporting, the paper's critic
-  W_c^T phi(X) (eq. 20) is also fitted to the same data by the integral Bellman equation.
+  free of disturbance noise, and no exploration is needed. The part of d* that follows the
+  robot's lean, a gravity mismatch gamma sin(x1), is not exogenous: where a one-sided lean
+  shows it, gamma is fitted (:func:`fit_gravity`, an upper bound the data cannot rule out),
+  kept, and replayed as a model (d* + gamma (sin x1 - sin x1_rec)), so a low-gain policy that
+  would lean on a plant with more gravity than nominal is seen to lean. For reporting, the
+  paper's critic W_c^T phi(X) (eq. 20) is also fitted to the same data by the integral
+  Bellman equation.
 * Actor: kappa = [k, k] with k = lo + (hi - lo) clip((e - e0) / (e1 - e0), 0, 1), a monotone
   schedule on the envelope e of |s| (low gains while |s| is small, higher when it grows): the
   state-dependent correction that the reproduction notes found to pay. theta = (lo, hi, e0, e1)
   ranges over a grid inside K, so every output is in K by construction.
-* Improvement: every ``refit_period`` seconds the candidate with the lowest replayed V_c becomes the
-  policy if it beats the current one by ``switch_margin`` (hysteresis against dithering).
+* Improvement: every ``refit_period`` seconds each candidate is scored by its worst relative
+  regret (replayed V_c over the best candidate's) over the last ``memory`` evaluations; the
+  best becomes the policy if it beats the current one by ``switch_margin`` (hysteresis).
 * Safety floor: kappa_i >= f(|x1|), rising from kappa_min to 0 over ``safety_x1``: the gains are
   never lowered while the robot is far from upright, a shrinking of K that keeps the finite-time
   reaching of Assumption 2 where the reproduction found K alone does not (case 2's pulses).
@@ -40,6 +46,42 @@ from rwbr_learner.replay import ReplayRun, schedule_kappa
 #: Breakpoints (e0, e1) of the actor's schedule on the |s| envelope.
 BREAKPOINTS: tuple[tuple[float, float], ...] = ((0.05, 0.3), (0.2, 0.8), (0.6, 1.6), (1.2, 2.5))
 LEVELS: int = 5  # kappa levels per gain across K
+
+
+def fit_gravity(
+    d_star: np.ndarray,
+    x1: np.ndarray,
+    dt: float,
+    average: float,
+    lean_x1: float,
+    lean_fraction: tuple[float, float],
+    shrink: float,
+    gamma_max: float,
+) -> float:
+    """The gravity mismatch gamma of d* = gamma sin(x1) + ... that a lean of the robot shows.
+
+    Eq. 4's d* holds (M - M_N) g sin(x1) / (J - I2), which a policy changes through x1. On
+    moving averages over ``average`` seconds (that drown the fast part of the disturbance)
+    gamma is fitted by ridge regression of d* on sin(x1) (``shrink`` rad^2 per sample pulls it
+    to 0 when the robot hardly leant). In closed loop the averaged d* is minus the averaged
+    input, so the fit measures the static stiffness the controller needed at the lean: the
+    largest destabilising gravity the data cannot rule out, which is how the replay uses it.
+    It counts only in proportion to how one-sided the lean was: 0 below the share
+    ``lean_fraction[0]`` of samples beyond ``lean_x1`` on one side, fully above
+    ``lean_fraction[1]``. Clipped to [0, gamma_max] (a stabilising mismatch is not relied on).
+    """
+    n = max(1, round(average / dt))
+    lean = max(float(np.mean(x1 > lean_x1)), float(np.mean(x1 < -lean_x1)))
+    f0, f1 = lean_fraction
+    weight = min(1.0, max(0.0, (lean - f0) / (f1 - f0)))
+    if len(d_star) <= n or weight == 0.0:
+        return 0.0
+    cd = np.concatenate(([0.0], np.cumsum(d_star)))
+    cs = np.concatenate(([0.0], np.cumsum(np.sin(x1))))
+    ld = (cd[n:] - cd[:-n]) / n
+    ls = (cs[n:] - cs[:-n]) / n
+    g = float(np.dot(ld, ls) / (np.dot(ls, ls) + shrink * len(ls)))
+    return min(gamma_max, max(0.0, weight * g))
 
 
 def relative_regret(costs: np.ndarray) -> np.ndarray:
@@ -233,7 +275,17 @@ class ReplayPolicyIteration:
         # Gravity mismatch gamma (eq. 4's d* holds (M - M_N) g sin(x1) / (J - I2), which the
         # policy changes through x1): fitted where the data shows it, replayed as a model.
         if self.cfg.gravity_fit > 0.0:
-            g = self._fit_gravity(d_star[: len(u) - 1], sx[:-1], dt_c, x1[:-1])
+            c = self.cfg
+            g = fit_gravity(
+                d_star[: len(u) - 1],
+                x1[:-1],
+                dt_c,
+                c.gravity_fit,
+                c.lean_x1,
+                c.lean_fraction,
+                c.gravity_shrink,
+                c.gravity_max,
+            )
             self.gamma = max(self.gamma, g)  # a plant parameter: once seen, kept
         gamma = np.full(len(cand), self.gamma)
         model = (np.zeros(len(cand)), gamma, u_rec, s_rec) if self.gamma > 0.0 else None
@@ -297,25 +349,6 @@ class ReplayPolicyIteration:
             self.improvement = 0.0
             self.last_cost = float(all_costs[-1])
         self.iteration += 1
-
-    def _fit_gravity(
-        self, d_star: np.ndarray, sin_x1: np.ndarray, dt: float, x1: np.ndarray
-    ) -> float:
-        """The slow part of d* that follows sin x1 (a gravity mismatch), fitted on moving
-        averages over ``gravity_fit`` seconds (which drown the disturbance's fast part), shrunk
-        to 0 when the robot did not lean, and kept inside [0, gravity_max]."""
-        n = max(1, round(self.cfg.gravity_fit / dt))
-        lean = max(np.mean(x1 > self.cfg.lean_x1), np.mean(x1 < -self.cfg.lean_x1))
-        f0, f1 = self.cfg.lean_fraction
-        weight = min(1.0, max(0.0, (lean - f0) / (f1 - f0)))
-        if len(d_star) <= n or weight == 0.0:
-            return 0.0
-        cd = np.concatenate(([0.0], np.cumsum(d_star)))
-        cs = np.concatenate(([0.0], np.cumsum(sin_x1)))
-        ld = (cd[n:] - cd[:-n]) / n
-        ls = (cs[n:] - cs[:-n]) / n
-        g = float(np.dot(ld, ls) / (np.dot(ls, ls) + self.cfg.gravity_shrink * len(ls)))
-        return min(self.cfg.gravity_max, max(0.0, weight * g))
 
     def _env_at(self, t0: float) -> float:
         best = 0.0

@@ -4,6 +4,7 @@ import json
 
 import pytest
 
+from rwbr_sim.params import NOMINAL_PARAMS, RwbrParams
 from rwbr_tools.cli import main
 from rwbr_tools.config import load_episode_config
 from rwbr_tools.episode import EpisodeConfig, run_episode
@@ -22,6 +23,46 @@ def test_rs_tsmc_never_falls_and_beats_tsmc(case, rates):
     lc = rs.config.learner
     assert rs.learner_series["iteration"][-1] >= (50.0 - lc.warmup) / lc.refit_period - 1
     assert rs.kappa_applied_fraction > 0.95
+    bounds = rs.config.bounds
+    for i, name in enumerate(("d_alpha1", "d_beta1")):
+        k = rs.series[name]
+        assert k.min() >= bounds.k_min[i] and k.max() <= bounds.k_max[i]
+
+
+@pytest.mark.slow
+def test_paper_plant_table_ii_ratios():
+    # rwbr experiment's paper plant, 50/25 Hz, 50 s: 0.853 (case 1) and 0.792 (case 2) here
+    ratios = {}
+    for case in (1, 2):
+        tsmc = run_episode(EpisodeConfig(case=case, controller="tsmc"))
+        rs = run_episode(EpisodeConfig(case=case, controller="rs-tsmc"))
+        assert not rs.fell
+        ratios[case] = rs.V_c / tsmc.V_c
+    assert ratios[1] < 0.87 and ratios[2] < 0.81, ratios
+
+
+#: Plants of the +-15 % box (J, I2, M as fractions of nominal, phi0) with 6.5-8.8 1/s^2 more
+#: gravity than the controller assumes, where the replay without the gravity model led into a
+#: lean in case 1 (V_c 3.2, 2.6 and 1.8 times TSMC's, the wheel spinning up to 3500 rad/s).
+HARD_PLANTS = (
+    (0.907, 0.874, 1.107, 0.179),
+    (1.028, 0.928, 1.102, 0.126),
+    (1.099, 0.869, 1.098, -0.075),
+)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("plant", HARD_PLANTS)
+def test_no_lean_on_plants_with_more_gravity(plant):
+    fj, fi, fm, phi0 = plant
+    n = NOMINAL_PARAMS
+    true = RwbrParams(J=n.J * fj, I2=n.I2 * fi, M=n.M * fm)
+    tsmc = run_episode(EpisodeConfig(case=1, controller="tsmc", phi0=phi0, true_params=true))
+    rs = run_episode(EpisodeConfig(case=1, controller="rs-tsmc", phi0=phi0, true_params=true))
+    assert not rs.fell and rs.V_c < 1.15 * tsmc.V_c
+    # the lean lasts until the fit has seen it (TSMC: ~100 rad/s, the old learner ~3500)
+    assert rs.peak_wheel_speed < 1500.0
+    assert rs.learner_series["gravity"].max() > 2.0  # it saw the lean and modelled it
 
 
 @pytest.mark.parametrize("controller", ["r-tsmc", "s-tsmc"])

@@ -1,4 +1,5 @@
-"""Learner cores: Riccati convergence of the data-driven iteration, bounded weights, K."""
+"""Learner cores: Riccati convergence of the data-driven iteration, bounded weights, K, the
+RS-TSMC replay's gravity model and its fit."""
 
 import math
 
@@ -7,11 +8,13 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from rwbr_control.tsmc import KappaBounds, TsmcGains
+from rwbr_control.tsmc import KappaBounds, Tsmc, TsmcGains
 from rwbr_learner.base import ControlSample
 from rwbr_learner.bases import kappa_from_u_adp, u_adp_interval
 from rwbr_learner.factory import LearnerConfig, make_learner
 from rwbr_learner.radp import RadpLearner
+from rwbr_learner.replay import ReplayRun
+from rwbr_learner.rs_tsmc import fit_gravity
 from rwbr_tools.episode import EpisodeConfig, run_episode
 
 SQRT3 = math.sqrt(3.0)
@@ -147,8 +150,77 @@ def test_bad_learner_settings_are_refused():
         LearnerConfig(update="magic")
     with pytest.raises(ValueError, match="window"):
         LearnerConfig(window=-1.0)
+    with pytest.raises(ValueError, match="lean_fraction"):
+        LearnerConfig(lean_fraction=(0.7, 0.3))
+    with pytest.raises(ValueError, match="memory"):
+        LearnerConfig(memory=0)
+    with pytest.raises(ValueError, match="gravity_fit"):
+        LearnerConfig(gravity_fit=math.nan)
     with pytest.raises(ValueError, match="mode"):
         make_learner("pid")
     lrn = make_learner("rs-tsmc")
     with pytest.raises(ValueError, match="outside K"):
         lrn.load_state_dict({"theta": [2.0, 3.0, 0.1, 0.2]})
+    with pytest.raises(ValueError, match="gravity"):
+        lrn.load_state_dict({"theta": [0.0, 0.0, 0.6, 1.6], "gravity": [-3.0]})
+
+
+DT = 0.02
+CASE1_LIKE = (1.0, 3.0, 7.0, 11.0)  # rad/s: a zero-mean exogenous rest of d*
+
+
+def _exogenous(n: int) -> np.ndarray:
+    t = DT * np.arange(n)
+    return 0.5 * np.sin(np.multiply.outer(t, CASE1_LIKE)).sum(axis=1)
+
+
+def _closed_loop(kappa: float, gamma: float, e: np.ndarray, x1_0: float = 0.15):
+    """x2' = u + gamma sin(x1) + e with the TSMC of eq. 5 (kappa from the second period on, as
+    a learner's output arrives), the replay's own discretisation; x1, x2, u per period, V_c."""
+    ctrl = Tsmc()
+    x1, x2, cost = x1_0, 0.0, 0.0
+    rows = []
+    for k, ek in enumerate(e):
+        u = ctrl.compute(x1, x2, (kappa, kappa) if k else (0.0, 0.0)).u
+        rows.append((x1, x2, u))
+        x2n = x2 + DT * (u + gamma * math.sin(x1) + ek)
+        cost += (x1 * x1 + x2 * x2 + u * u) * DT
+        x1 += 0.5 * DT * (x2 + x2n)
+        x2 = x2n
+    x1s, x2s, us = (np.array(c) for c in zip(*rows, strict=True))
+    return x1s, x2s, us, cost
+
+
+def test_replay_with_the_gravity_model_predicts_another_policy():
+    # Data recorded with high gains on a plant with 6 1/s^2 more gravity than nominal; the
+    # replay of the lowest gains misses the lean they cause unless gamma is modelled.
+    gamma, e = 6.0, _exogenous(500)
+    x1, x2, u, _ = _closed_loop(0.8, gamma, e)
+    _, _, _, truth = _closed_loop(-0.8, gamma, e[:-1])
+    d_star = np.diff(x2) / DT - u[:-1]
+    theta = np.array([[-0.8, -0.8, 0.6, 1.6]] * 2)
+    model = (np.zeros(2), np.array([0.0, gamma]), u[:-1], np.sin(x1[:-1]))
+    run = ReplayRun(x1[0], x2[0], d_star, DT, 2, TsmcGains(), theta, 0.2, 0.0, (1.0, 1.0), 1.0,
+                    1.0, None, model)  # fmt: skip
+    run.advance(len(d_star))
+    exogenous, modelled = run.costs()
+    assert modelled == pytest.approx(truth, rel=1e-3)
+    assert exogenous < 0.5 * truth  # the exogenous replay misses the lean
+
+
+def test_gravity_fit_reads_a_lean_and_ignores_no_lean():
+    e = _exogenous(500)
+    t = DT * np.arange(500)
+    lean = 0.3 + 0.05 * np.sin(2.0 * t)
+    # quasi-static lean: the controller holds u = -(gamma sin x1 + e), so d* = gamma sin x1 + e
+    fit = fit_gravity(6.0 * np.sin(lean) + e, lean, DT, 4.0, 0.1, (0.3, 0.7), 1e-3, 15.0)
+    assert fit == pytest.approx(6.0, rel=0.1)
+    upright = 0.05 * np.sin(3.0 * t)
+    assert (
+        fit_gravity(6.0 * np.sin(upright) + e, upright, DT, 4.0, 0.1, (0.3, 0.7), 1e-3, 15.0) == 0.0
+    )
+    # a stabilising mismatch is not relied on; a lean on half the window counts half
+    assert fit_gravity(-6.0 * np.sin(lean) + e, lean, DT, 4.0, 0.1, (0.3, 0.7), 1e-3, 15.0) == 0.0
+    half = np.where(t < 5.0, lean, 0.0)
+    g = fit_gravity(6.0 * np.sin(half) + e, half, DT, 4.0, 0.1, (0.3, 0.7), 1e-3, 15.0)
+    assert 0.0 < g < 0.6 * 6.0
