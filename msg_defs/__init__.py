@@ -8,6 +8,7 @@ ROS 2 install and any bag tool (rosbag2, rosbags, mcap-ros2-support) decodes wha
 from msg_defs.topics import (
     CLOCK,
     CONTROL_TELEMETRY,
+    DEFAULT_NAMESPACE,
     DIAGNOSTICS,
     GAIN_CORRECTION,
     IMU,
@@ -18,12 +19,14 @@ from msg_defs.topics import (
     WHEEL_STATE,
     QosSpec,
     TopicSpec,
+    clock_topic,
     topic_by_name,
 )
 
 __all__ = [
     "CLOCK",
     "CONTROL_TELEMETRY",
+    "DEFAULT_NAMESPACE",
     "DIAGNOSTICS",
     "GAIN_CORRECTION",
     "IMU",
@@ -34,5 +37,6 @@ __all__ = [
     "WHEEL_STATE",
     "QosSpec",
     "TopicSpec",
+    "clock_topic",
     "topic_by_name",
 ]
