@@ -28,8 +28,15 @@ class LearnerConfig:
     env_tau: float = 0.2  # s: time constant of the |s| envelope the adp actor schedules on
     eval_chunks: int = 4  # adp: learner ticks one policy evaluation is spread over
     switch_margin: float = 0.01  # adp: switch policy only if it is this much (relative) better
-    safety_x1: tuple[float, float] = (0.25, 0.45)  # rad: kappa floor rises to 0 over this |x1|
+    safety_x1: tuple[float, float] = (0.35, 0.55)  # rad: kappa floor rises to 0 over this |x1|
     safety_kappa: float = 0.0  # adp: the kappa floor's value at safety_x1[1] and beyond
+    memory: int = 3  # adp: a candidate scores its worst regret over this many evaluations
+    gravity_fit: float = 4.0  # adp: s, moving average of the gravity-mismatch fit (0: off)
+    lean_x1: float = 0.1  # rad: |x1| beyond which a sample counts as leaning
+    lean_fraction: tuple[float, float] = (0.3, 0.7)  # adp: share of the window leaning one way
+    # over which the gravity fit is weighed in from 0 to 1
+    gravity_shrink: float = 1e-3  # adp: rad^2, ridge that shrinks the gravity fit towards 0
+    gravity_max: float = 15.0  # adp: 1/s^2, the largest gravity mismatch the fit may return
     fall_angle: float = 1.0471975511965976  # rad: replayed |x1| past this costs infinity
     ridge: float = 1e-3  # Tikhonov regularisation of every least-squares fit
     max_weight_norm: float = 1e3  # weights are scaled back to this norm (boundedness)
@@ -46,6 +53,8 @@ class LearnerConfig:
             "max_weight_norm",
             "env_tau",
             "refit_period",
+            "lean_x1",
+            "gravity_max",
         )
         for name in positive:
             v = getattr(self, name)
@@ -59,7 +68,22 @@ class LearnerConfig:
             raise ValueError(f"learner eval_chunks must be >= 1, got {self.eval_chunks!r}")
         if self.pi_iterations < 1:
             raise ValueError(f"learner pi_iterations must be >= 1, got {self.pi_iterations!r}")
-        for name in ("warmup", "tail", "env_tau", "switch_margin", "fall_angle"):
+        if self.memory < 1:
+            raise ValueError(f"learner memory must be >= 1, got {self.memory!r}")
+        f0, f1 = self.lean_fraction
+        if not (0.0 <= f0 < f1 <= 1.0):
+            raise ValueError(
+                f"learner lean_fraction must be 0 <= lo < hi <= 1, got {self.lean_fraction!r}"
+            )
+        for name in (
+            "warmup",
+            "tail",
+            "env_tau",
+            "switch_margin",
+            "fall_angle",
+            "gravity_fit",
+            "gravity_shrink",
+        ):
             v = getattr(self, name)
             if not (math.isfinite(v) and v >= 0):
                 raise ValueError(f"learner {name} must be finite and >= 0, got {v!r}")

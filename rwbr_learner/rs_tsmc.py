@@ -10,14 +10,20 @@ iteration -- but changes what the critic and the actor are:
 * Critic: V_c of eq. 11 of any candidate policy, evaluated on the last ``window`` seconds of
   recorded data by replaying the lumped disturbance d* of eq. 4 reconstructed from the samples
   (``rwbr_learner.replay``). All candidates see the same recorded d*, so their comparison is
-  free of disturbance noise, and no exploration is needed. For reporting, the paper's critic
-  W_c^T phi(X) (eq. 20) is also fitted to the same data by the integral Bellman equation.
+  free of disturbance noise, and no exploration is needed. The part of d* that follows the
+  robot's lean, a gravity mismatch gamma sin(x1), is not exogenous: where a one-sided lean
+  shows it, gamma is fitted (:func:`fit_gravity`, an upper bound the data cannot rule out),
+  kept, and replayed as a model (d* + gamma (sin x1 - sin x1_rec)), so a low-gain policy that
+  would lean on a plant with more gravity than nominal is seen to lean. For reporting, the
+  paper's critic W_c^T phi(X) (eq. 20) is also fitted to the same data by the integral
+  Bellman equation.
 * Actor: kappa = [k, k] with k = lo + (hi - lo) clip((e - e0) / (e1 - e0), 0, 1), a monotone
   schedule on the envelope e of |s| (low gains while |s| is small, higher when it grows): the
   state-dependent correction that the reproduction notes found to pay. theta = (lo, hi, e0, e1)
   ranges over a grid inside K, so every output is in K by construction.
-* Improvement: every ``refit_period`` seconds the candidate with the lowest replayed V_c becomes the
-  policy if it beats the current one by ``switch_margin`` (hysteresis against dithering).
+* Improvement: every ``refit_period`` seconds each candidate is scored by its worst relative
+  regret (replayed V_c over the best candidate's) over the last ``memory`` evaluations; the
+  best becomes the policy if it beats the current one by ``switch_margin`` (hysteresis).
 * Safety floor: kappa_i >= f(|x1|), rising from kappa_min to 0 over ``safety_x1``: the gains are
   never lowered while the robot is far from upright, a shrinking of K that keeps the finite-time
   reaching of Assumption 2 where the reproduction found K alone does not (case 2's pulses).
@@ -40,6 +46,52 @@ from rwbr_learner.replay import ReplayRun, schedule_kappa
 #: Breakpoints (e0, e1) of the actor's schedule on the |s| envelope.
 BREAKPOINTS: tuple[tuple[float, float], ...] = ((0.05, 0.3), (0.2, 0.8), (0.6, 1.6), (1.2, 2.5))
 LEVELS: int = 5  # kappa levels per gain across K
+
+
+def fit_gravity(
+    d_star: np.ndarray,
+    x1: np.ndarray,
+    dt: float,
+    average: float,
+    lean_x1: float,
+    lean_fraction: tuple[float, float],
+    shrink: float,
+    gamma_max: float,
+) -> float:
+    """The gravity mismatch gamma of d* = gamma sin(x1) + ... that a lean of the robot shows.
+
+    Eq. 4's d* holds (M - M_N) g sin(x1) / (J - I2), which a policy changes through x1. On
+    moving averages over ``average`` seconds (that drown the fast part of the disturbance)
+    gamma is fitted by ridge regression of d* on sin(x1) (``shrink`` rad^2 per sample pulls it
+    to 0 when the robot hardly leant). In closed loop the averaged d* is minus the averaged
+    input, so the fit measures the static stiffness the controller needed at the lean: the
+    largest destabilising gravity the data cannot rule out, which is how the replay uses it.
+    It counts only in proportion to how one-sided the lean was: 0 below the share
+    ``lean_fraction[0]`` of samples beyond ``lean_x1`` on one side, fully above
+    ``lean_fraction[1]``. Clipped to [0, gamma_max] (a stabilising mismatch is not relied on).
+    """
+    n = max(1, round(average / dt))
+    lean = max(float(np.mean(x1 > lean_x1)), float(np.mean(x1 < -lean_x1)))
+    f0, f1 = lean_fraction
+    weight = min(1.0, max(0.0, (lean - f0) / (f1 - f0)))
+    if len(d_star) <= n or weight == 0.0:
+        return 0.0
+    cd = np.concatenate(([0.0], np.cumsum(d_star)))
+    cs = np.concatenate(([0.0], np.cumsum(np.sin(x1))))
+    ld = (cd[n:] - cd[:-n]) / n
+    ls = (cs[n:] - cs[:-n]) / n
+    g = float(np.dot(ld, ls) / (np.dot(ls, ls) + shrink * len(ls)))
+    return min(gamma_max, max(0.0, weight * g))
+
+
+def relative_regret(costs: np.ndarray) -> np.ndarray:
+    """Replayed cost of every candidate over the best one of the same replay (1 = the best;
+    infinity for one that fell), so that windows of different disturbance weigh alike."""
+    finite = costs[np.isfinite(costs)]
+    best = float(np.min(finite)) if finite.size else math.inf
+    if not (math.isfinite(best) and best > 0.0):
+        return np.where(np.isfinite(costs), 1.0, np.inf)
+    return np.where(np.isfinite(costs), costs / best, np.inf)
 
 
 def candidate_grid(bounds: KappaBounds) -> np.ndarray:
@@ -93,6 +145,8 @@ class ReplayPolicyIteration:
         self._job_data: tuple[np.ndarray, ...] = ()
         self.gate = SampleGate()
         self.last_cost = math.nan
+        self.regret_hist: deque[np.ndarray] = deque()
+        self.gamma = 0.0
         self.improvement = 0.0
         self.w_c = np.zeros(7)
         self.residual = math.nan
@@ -154,6 +208,7 @@ class ReplayPolicyIteration:
             "theta": self.theta.tolist(),
             "w_c": self.w_c.tolist(),
             "iteration": [float(self.iteration)],
+            "gravity": [float(self.gamma)],
         }
 
     def load_state_dict(self, state: dict[str, list[float]]) -> None:
@@ -169,6 +224,10 @@ class ReplayPolicyIteration:
         if "w_c" in state:
             self.w_c = np.asarray(state["w_c"], dtype=float)
         self.iteration = int(state.get("iteration", [0])[0])
+        gamma = float(state.get("gravity", [0.0])[0])
+        if not (math.isfinite(gamma) and 0.0 <= gamma <= self.cfg.gravity_max):
+            raise ValueError(f"rs-tsmc gravity {gamma} must be in [0, {self.cfg.gravity_max}]")
+        self.gamma = gamma
 
     # --- internals ------------------------------------------------------------------------
 
@@ -207,9 +266,29 @@ class ReplayPolicyIteration:
         # Tail: d* held at its recent mean for ``tail`` seconds past the data, so that a policy
         # cannot look cheap by leaving the robot tilted at the window's end (truncation bias).
         n_tail = round(self.cfg.tail / dt_c)
-        recent = float(np.mean(d_star[-max(1, round(0.2 / dt_c)) :]))
-        d_star = np.concatenate((d_star, np.full(n_tail, recent)))
+        m = max(1, round(0.2 / dt_c))
+        d_star = np.concatenate((d_star, np.full(n_tail, float(np.mean(d_star[-m:])))))
+        u_rec = np.concatenate((u[:-1], np.full(n_tail, float(np.mean(u[-m - 1 : -1])))))
+        sx = np.sin(x1)
+        s_rec = np.concatenate((sx[:-1], np.full(n_tail, float(np.mean(sx[-m - 1 : -1])))))
         cand = np.vstack((self.grid, self.theta[None, :]))
+        # Gravity mismatch gamma (eq. 4's d* holds (M - M_N) g sin(x1) / (J - I2), which the
+        # policy changes through x1): fitted where the data shows it, replayed as a model.
+        if self.cfg.gravity_fit > 0.0:
+            c = self.cfg
+            g = fit_gravity(
+                d_star[: len(u) - 1],
+                x1[:-1],
+                dt_c,
+                c.gravity_fit,
+                c.lean_x1,
+                c.lean_fraction,
+                c.gravity_shrink,
+                c.gravity_max,
+            )
+            self.gamma = max(self.gamma, g)  # a plant parameter: once seen, kept
+        gamma = np.full(len(cand), self.gamma)
+        model = (np.zeros(len(cand)), gamma, u_rec, s_rec) if self.gamma > 0.0 else None
         # The evaluation is spread over ``eval_chunks`` learner ticks (same data snapshot), so
         # that no single tick of the 25 Hz loop carries the whole replay.
         self._job = ReplayRun(
@@ -226,6 +305,7 @@ class ReplayPolicyIteration:
             self.r,
             self.cfg.fall_angle,
             self._floor_spec(),
+            model,
         )
         self._job_steps = math.ceil(len(d_star) / self.cfg.eval_chunks)
         self._job_data = (t, x1, x2, u)
@@ -243,22 +323,31 @@ class ReplayPolicyIteration:
         self._fit_critic(*self._job_data)
 
     def _select(self, all_costs: np.ndarray) -> None:
-        """Pick the policy from the replayed costs (last entry: the current policy)."""
-        costs, current = all_costs[:-1], all_costs[-1]
+        """Pick the policy from the replayed costs (last entry: the current policy). A
+        candidate's score is its worst relative regret over the last ``memory`` evaluations,
+        so a policy that did badly on a recent window is not taken back at once (dithering
+        between a low-gain policy and the lean it causes on a plant with more gravity)."""
+        regret = relative_regret(all_costs)
+        self.regret_hist.append(regret[:-1])
+        while len(self.regret_hist) > self.cfg.memory:
+            self.regret_hist.popleft()
+        score = np.max(np.array(self.regret_hist), axis=0)
         cand = self.grid
+        same = np.flatnonzero(np.all(cand == self.theta[None, :], axis=1))
+        current = float(score[same[0]]) if same.size else float(regret[-1])
         # Robustness prior for ties (a window without large |s| says nothing about hi): prefer
         # the candidate whose gains rise more when |s| grows.
-        score = costs * (1.0 + 1e-3 * (self.bounds.k_max[0] - cand[:, 1]) + 1e-4 * cand[:, 2])
-        best = int(np.argmin(score))
-        if np.isfinite(costs[best]) and (
-            not np.isfinite(current) or costs[best] < current * (1.0 - self.cfg.switch_margin)
+        tie = score * (1.0 + 1e-3 * (self.bounds.k_max[0] - cand[:, 1]) + 1e-4 * cand[:, 2])
+        best = int(np.argmin(tie))
+        if np.isfinite(score[best]) and (
+            not np.isfinite(current) or score[best] < current * (1.0 - self.cfg.switch_margin)
         ):
-            self.improvement = float(1.0 - costs[best] / current) if np.isfinite(current) else 1.0
+            self.improvement = float(1.0 - score[best] / current) if np.isfinite(current) else 1.0
             self.theta = cand[best].copy()
-            self.last_cost = float(costs[best])
+            self.last_cost = float(all_costs[best])
         else:
             self.improvement = 0.0
-            self.last_cost = float(current)
+            self.last_cost = float(all_costs[-1])
         self.iteration += 1
 
     def _env_at(self, t0: float) -> float:
@@ -310,4 +399,5 @@ class ReplayPolicyIteration:
             "theta_e1": float(self.theta[3]),
             "replay_cost": self.last_cost,
             "improvement": self.improvement,
+            "gravity": self.gamma,
         }
