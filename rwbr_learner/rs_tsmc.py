@@ -38,7 +38,7 @@ from collections import deque
 import numpy as np
 
 from rwbr_control.tsmc import KappaBounds, TsmcGains
-from rwbr_learner.base import ControlSample, LearnerOutput, SampleGate
+from rwbr_learner.base import ControlSample, LearnerBase, LearnerOutput
 from rwbr_learner.bases import critic_basis
 from rwbr_learner.config import LearnerConfig
 from rwbr_learner.replay import ReplayRun, schedule_kappa
@@ -105,7 +105,7 @@ def candidate_grid(bounds: KappaBounds) -> np.ndarray:
     return np.array(rows, dtype=float)
 
 
-class ReplayPolicyIteration:
+class ReplayPolicyIteration(LearnerBase):
     """The RS-TSMC learner core (update ``adp``): see the module docstring."""
 
     mode = "rs-tsmc"
@@ -120,46 +120,34 @@ class ReplayPolicyIteration:
         r: float = 1.0,
         dt: float = 0.04,
     ) -> None:
-        self.cfg = cfg
-        self.gains = gains
-        self.bounds = bounds
-        self.q_diag = q_diag
-        self.r = r
-        self.dt = dt
         self.grid = candidate_grid(bounds)
-        self.reset()
+        super().__init__(cfg, gains=gains, bounds=bounds, q_diag=q_diag, r=r, dt=dt)
 
     # --- Learner protocol -----------------------------------------------------------------
 
     def reset(self) -> None:
+        super().reset()
         self.samples: deque[tuple[float, float, float, float, float]] = deque()
         self.env_hist: deque[tuple[float, float]] = deque()
         self.theta = np.array([0.0, 0.0, 0.6, 1.6])  # plain TSMC until the first iteration
         self.env = 0.0
-        self.iteration = 0
         self.last_refit = -math.inf
         self._pending: str | None = None
         self.last_improve_ms = 0.0
         self._job: ReplayRun | None = None
         self._job_steps = 0
         self._job_data: tuple[np.ndarray, ...] = ()
-        self.gate = SampleGate()
         self.last_cost = math.nan
         self.regret_hist: deque[np.ndarray] = deque()
         self.gamma = 0.0
         self.improvement = 0.0
         self.w_c = np.zeros(7)
-        self.residual = math.nan
-        self.last_update_ms = 0.0
 
-    def observe(self, sample: ControlSample) -> bool:
-        if not self.gate.accept(sample):
-            return False
+    def _take(self, sample: ControlSample) -> None:
         self.samples.append((sample.t, sample.x1, sample.x2, sample.s, sample.u))
         horizon = self.cfg.window + 1.0
         while self.samples and self.samples[0][0] < sample.t - horizon:
             self.samples.popleft()
-        return True
 
     def tick(self, t: float) -> LearnerOutput:
         """Act with the current policy; the policy iteration this tick triggers runs in
