@@ -32,7 +32,7 @@ setup(
             "rwbr = rwbr_tools.cli:main",
             "plant_sim = rwbr_sim.sim_node:main",
             "tsmc_controller = rwbr_control.tsmc_node:main",
-            "radp_learner = rwbr_learner.learner_node:main",
+            "learner = rwbr_learner.learner_node:main",
             "recorder = rwbr_bag.recorder_node:main",
             "hil_bridge = rwbr_hw.bridge_node:main",
         ],

@@ -2,7 +2,7 @@
 
     PYTHONPATH=. .venv/bin/python benchmarks/bench_graph.py [--duration 60] [--controller rs-tsmc]
 
-Runs plant_sim, tsmc_controller and radp_learner in real time through ``rwbr up`` and prints
+Runs plant_sim, tsmc_controller and learner in real time through ``rwbr up`` and prints
 the loop figures the nodes publish on /diagnostics (control period jitter, sensor-stamp-to-
 command latency, deadline misses, learner tick compute time) and the CPU share of every node
 from /proc/<pid>/stat. Goals: jitter p99 <= 0.5 ms, latency p99 <= 1 ms, no deadline misses,
@@ -43,7 +43,7 @@ def main() -> int:
         )
     )
     t = s["timing"]
-    c, sim, lrn = t.get("tsmc_controller", {}), t.get("plant_sim", {}), t.get("radp_learner", {})
+    c, sim, lrn = t.get("tsmc_controller", {}), t.get("plant_sim", {}), t.get("learner", {})
 
     def row(name: str, d: dict, key: str) -> str:
         vals = [d.get(f"{key}_{q}", float("nan")) for q in ("p50", "p99", "max")]

@@ -15,12 +15,12 @@ launch:
         - {from: $(find-pkg-share rwbr)/config/tsmc_controller.yaml}
   - node:
       pkg: rwbr
-      exec: radp_learner
-      name: radp_learner
+      exec: learner
+      name: learner
       param:
         - {name: mode, value: $(var controller)}
         - {name: use_sim_time, value: $(var use_sim_time)}
-        - {from: $(find-pkg-share rwbr)/config/radp_learner.yaml}
+        - {from: $(find-pkg-share rwbr)/config/learner.yaml}
   - node:
       pkg: rwbr
       exec: plant_sim

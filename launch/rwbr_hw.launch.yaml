@@ -32,8 +32,8 @@ launch:
         - {from: $(find-pkg-share rwbr)/config/tsmc_controller.yaml}
   - node:
       pkg: rwbr
-      exec: radp_learner
-      name: radp_learner
+      exec: learner
+      name: learner
       param:
         - {name: mode, value: $(var controller)}
-        - {from: $(find-pkg-share rwbr)/config/radp_learner.yaml}
+        - {from: $(find-pkg-share rwbr)/config/learner.yaml}

@@ -142,7 +142,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[ty
     replay.add_argument("--mode", default=None, help="offline learner: controller mode")
     replay.add_argument("--learner-hz", type=float, default=None, help="offline learner rate")
     replay.add_argument(
-        "--learner-params", type=Path, default=None, help="offline learner: radp_learner YAML"
+        "--learner-params", type=Path, default=None, help="offline learner: learner YAML"
     )
     replay.add_argument(
         "--tolerance", type=float, default=1e-6, help="offline learner: max |kappa difference|"

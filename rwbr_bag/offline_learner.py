@@ -3,7 +3,7 @@
 Feeds every recorded controller telemetry sample (``/rwbr/control/telemetry``, fields of
 ``msg_defs.fields.CONTROL_FIELDS``) to a learner core built by ``rwbr_learner.factory``
 (``observe`` each sample, ``tick`` on the learner grid of period ``1/learner_hz`` of the
-telemetry time ``t``, as ``radp_learner`` does with ``trigger: samples``), and compares the gain
+telemetry time ``t``, as ``learner`` does with ``trigger: samples``), and compares the gain
 corrections it returns with the ones recorded on ``/rwbr/learner/kappa``, matched by stamp (a
 kappa is stamped with the stamp of the telemetry it was computed from).
 """
@@ -70,13 +70,13 @@ def _flatten(d: dict[str, Any], prefix: str = "") -> dict[str, Any]:
 
 
 def learner_config(params_file: Path | None, overrides: dict[str, Any]) -> dict[str, Any]:
-    """The radp_learner configuration: defaults, then the node's YAML file, then overrides."""
+    """The learner configuration: defaults, then the node's YAML file, then overrides."""
     values: dict[str, Any] = {}
     if params_file is not None:
         import yaml
 
         doc = yaml.safe_load(params_file.read_text()) or {}
-        # the node's section: ``radp_learner``, ``/**/radp_learner`` or ``/ns/radp_learner``
+        # the node's section: ``learner``, ``/**/learner`` or ``/ns/learner``
         keys = [k for k in doc if str(k).rsplit("/", 1)[-1] == LEARNER_SCHEMA.node]
         node = doc[keys[0]] if keys else doc
         values.update(_flatten(node.get("ros__parameters", node)))

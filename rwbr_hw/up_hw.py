@@ -1,7 +1,7 @@
 """``rwbr up --plant hw``: the process specs of the hardware graph (rwbr_tools.up calls these).
 
-Split ``plant``: hil_bridge + tsmc_controller + radp_learner on the PC, the board runs sensors and
-motor. Split ``controller``: hil_bridge + radp_learner on the PC, the board runs the TSMC.
+Split ``plant``: hil_bridge + tsmc_controller + learner on the PC, the board runs sensors and
+motor. Split ``controller``: hil_bridge + learner on the PC, the board runs the TSMC.
 ``--emulate`` also starts ``rwbr board`` on the same addresses (a demo, the tests); without it
 the robot must be at ``--robot``. The link is signed: ``--key-file`` (with ``--emulate`` a fresh
 key is made in the log folder when none is given); ``--unsigned`` is needed to run without.
@@ -111,7 +111,7 @@ class HwPlan:
             if not self.key_file.exists():
                 write_key(self.key_file)
         self.stats = log_dir / "board.json"
-        pc = ("tsmc_controller", "radp_learner") if hw.split == "plant" else ("radp_learner",)
+        pc = ("tsmc_controller", "learner") if hw.split == "plant" else ("learner",)
         self.first_nodes: tuple[str, ...] = ("hil_bridge", *pc)
 
     def update_params(self, params: dict[str, dict[str, Any]]) -> None:

@@ -11,8 +11,8 @@ from rwbr_control.modes import MODES
 from rwbr_control.tsmc import KappaBounds, TsmcGains
 from rwbr_learner.base import Learner, NullLearner
 from rwbr_learner.config import LearnerConfig
-from rwbr_learner.radp import RadpLearner
-from rwbr_learner.rs_tsmc import ReplayPolicyIteration
+from rwbr_learner.radp import RadpActorCritic
+from rwbr_learner.rs_tsmc import RsTsmcLearner
 from rwbr_learner.s_tsmc import STsmcLearner
 
 
@@ -34,14 +34,12 @@ def make_learner(
     if mode == "tsmc":
         return NullLearner()
     if mode == "rs-tsmc" and cfg.update == "adp":
-        return ReplayPolicyIteration(
-            cfg, gains=gains, bounds=bounds, q_diag=q_diag, r=r, dt=learner_dt
-        )
+        return RsTsmcLearner(cfg, gains=gains, bounds=bounds, q_diag=q_diag, r=r, dt=learner_dt)
     if mode in ("rs-tsmc", "r-tsmc"):
         # R-TSMC [27]: robust ADP by off-policy least squares, cost on u_adp only, no
         # constraint in its optimisation (what reaches the robot is still inside K).
         update = cfg.update if mode == "rs-tsmc" else ("paper" if cfg.update == "paper" else "irl")
-        return RadpLearner(
+        return RadpActorCritic(
             cfg,
             gains=gains,
             bounds=bounds,

@@ -1,4 +1,4 @@
-"""``radp_learner``: the RADP learner cores (rwbr_learner.factory.make_learner) as a ROS 2 node.
+"""``learner``: the RADP learner cores (rwbr_learner.factory.make_learner) as a ROS 2 node.
 
 Learns from the controller's telemetry only: every telemetry message becomes a ControlSample fed
 to ``learner.observe``. At every learner instant (the grid of period 1/learner_hz from t = 0 on
@@ -52,7 +52,7 @@ FROZEN = ("learner_hz", "trigger", "executor", "diagnostics_hz", "save_period")
 class LearnerNode(Node):
     """Thin adapter around a :class:`Learner` core."""
 
-    def __init__(self, node_name: str = "radp_learner", **kwargs: Any) -> None:
+    def __init__(self, node_name: str = "learner", **kwargs: Any) -> None:
         kwargs.setdefault("namespace", DEFAULT_NAMESPACE)
         super().__init__(node_name, **kwargs)
         self.params = BoundParams(self, LEARNER_SCHEMA, self._on_params, frozen=FROZEN)
@@ -211,7 +211,7 @@ class LearnerNode(Node):
         values.update(sorted(self.counts.items()))
         bad = self.counts["kappa_invalid_not_published"]
         level, text = (WARN, f"{bad} invalid kappa not published") if bad else (OK, "running")
-        return [status_msg("radp_learner: loop", level, text, values)]
+        return [status_msg("learner: loop", level, text, values)]
 
     def shutdown(self) -> None:
         """Save the weights if asked to."""
@@ -219,14 +219,14 @@ class LearnerNode(Node):
             try:
                 path = self.save_weights()
             except OSError as exc:
-                print(f"radp_learner: weights NOT saved: {exc}", file=sys.stderr)
+                print(f"learner: weights NOT saved: {exc}", file=sys.stderr)
                 return
             if path is not None:
-                print(f"radp_learner: weights saved to {path}", file=sys.stderr)
+                print(f"learner: weights saved to {path}", file=sys.stderr)
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Entry point of ``radp_learner``."""
+    """Entry point of ``learner``."""
     return run_node(LearnerNode, LEARNER_SCHEMA, __doc__ or "", argv)
 
 

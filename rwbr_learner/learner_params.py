@@ -1,4 +1,4 @@
-"""ROS parameters of ``radp_learner``: LearnerConfig, the controller's gains and K (the learner
+"""ROS parameters of ``learner``: LearnerConfig, the controller's gains and K (the learner
 needs them to replay policies), the nominal model and the node's own settings."""
 
 from __future__ import annotations
@@ -18,7 +18,7 @@ from rwbr_control.tsmc import KappaBounds, TsmcGains
 from rwbr_learner.config import LearnerConfig
 
 LEARNER_SCHEMA = NodeSchema(
-    node="radp_learner",
+    node="learner",
     groups={
         "learner": LearnerConfig(),
         "gains": TsmcGains(),

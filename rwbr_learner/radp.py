@@ -37,13 +37,13 @@ import numpy as np
 
 from rwbr_control.tsmc import KappaBounds, TsmcGains
 from rwbr_learner.base import ControlSample, LearnerBase, LearnerOutput
-from rwbr_learner.bases import actor_basis, critic_basis, kappa_from_u_adp, u_adp_interval
+from rwbr_learner.basis_functions import actor_basis, critic_basis, kappa_from_u_adp, u_adp_interval
 from rwbr_learner.config import LearnerConfig
 
 N_C, N_A = 6, 8
 
 
-class RadpLearner(LearnerBase):
+class RadpActorCritic(LearnerBase):
     """RADP actor-critic with the paper's bases; see the module docstring."""
 
     def __init__(
@@ -61,7 +61,7 @@ class RadpLearner(LearnerBase):
         mode: str = "rs-tsmc",
     ) -> None:
         if update not in ("irl", "paper"):
-            raise ValueError(f"RadpLearner update must be 'irl' or 'paper', got {update!r}")
+            raise ValueError(f"RadpActorCritic update must be 'irl' or 'paper', got {update!r}")
         self.update = update
         self.cost_on_total = cost_on_total
         self.constrained = constrained

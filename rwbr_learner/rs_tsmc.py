@@ -9,9 +9,9 @@ iteration -- but changes what the critic and the actor are:
 
 * Critic: V_c of eq. 11 of any candidate policy, evaluated on the last ``window`` seconds of
   recorded data by replaying the lumped disturbance d* of eq. 4 reconstructed from the samples
-  (``rwbr_learner.replay``). All candidates see the same recorded d*, so their comparison is
-  free of disturbance noise, and no exploration is needed. The part of d* that follows the
-  robot's lean, a gravity mismatch gamma sin(x1), is not exogenous: where a one-sided lean
+  (``rwbr_learner.disturbance_replay``). All candidates see the same recorded d*, so their
+  comparison is free of disturbance noise, and no exploration is needed. The part of d* that
+  follows the robot's lean, a gravity mismatch gamma sin(x1), is not exogenous: where a one-sided lean
   shows it, gamma is fitted (:func:`fit_gravity`, an upper bound the data cannot rule out),
   kept, and replayed as a model (d* + gamma (sin x1 - sin x1_rec)), so a low-gain policy that
   would lean on a plant with more gravity than nominal is seen to lean. For reporting, the
@@ -39,9 +39,9 @@ import numpy as np
 
 from rwbr_control.tsmc import KappaBounds, TsmcGains
 from rwbr_learner.base import ControlSample, LearnerBase, LearnerOutput
-from rwbr_learner.bases import critic_basis
+from rwbr_learner.basis_functions import critic_basis
 from rwbr_learner.config import LearnerConfig
-from rwbr_learner.replay import ReplayRun, schedule_kappa
+from rwbr_learner.disturbance_replay import ReplayRun, schedule_kappa
 
 #: Breakpoints (e0, e1) of the actor's schedule on the |s| envelope.
 BREAKPOINTS: tuple[tuple[float, float], ...] = ((0.05, 0.3), (0.2, 0.8), (0.6, 1.6), (1.2, 2.5))
@@ -105,7 +105,7 @@ def candidate_grid(bounds: KappaBounds) -> np.ndarray:
     return np.array(rows, dtype=float)
 
 
-class ReplayPolicyIteration(LearnerBase):
+class RsTsmcLearner(LearnerBase):
     """The RS-TSMC learner core (update ``adp``): see the module docstring."""
 
     mode = "rs-tsmc"

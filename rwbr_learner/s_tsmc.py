@@ -18,7 +18,7 @@ import numpy as np
 
 from rwbr_control.tsmc import KappaBounds, TsmcGains, odd_pow
 from rwbr_learner.base import ControlSample, LearnerBase, LearnerOutput
-from rwbr_learner.bases import kappa_from_u_adp, u_adp_interval
+from rwbr_learner.basis_functions import kappa_from_u_adp, u_adp_interval
 from rwbr_learner.config import LearnerConfig
 
 GRID = 21

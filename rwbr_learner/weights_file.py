@@ -1,4 +1,4 @@
-"""The learner's weights file (``weights_file`` of ``radp_learner``): checked at start, loaded,
+"""The learner's weights file (``weights_file`` of ``learner``): checked at start, loaded,
 saved atomically. JSON ``{"mode": MODE, "state": Learner.state_dict()}``.
 
 At start a weights file that exists must be a weights file (else the node refuses to start,

@@ -18,7 +18,7 @@ def register(subparsers: Any) -> None:
     """Add the ``up`` subcommand."""
     p = subparsers.add_parser(
         "up",
-        help="run the ROS 2 graph (plant_sim, tsmc_controller, radp_learner[, recorder])",
+        help="run the ROS 2 graph (plant_sim, tsmc_controller, learner[, recorder])",
         description="Start every node as a separate process, follow the episode with a live "
         "status line, stop everything at the end or on Ctrl-C.",
     )
@@ -81,14 +81,14 @@ def register(subparsers: Any) -> None:
         action="append",
         default=[],
         choices=RESTARTABLE,
-        help="bring this node back when it dies (repeatable); a restarted radp_learner resumes "
+        help="bring this node back when it dies (repeatable); a restarted learner resumes "
         "from the weights it saved last (every --save-period s)",
     )
     p.add_argument(
         "--save-period",
         type=float,
         default=2.0,
-        help="s between two saves of the learner's weights with --restart radp_learner",
+        help="s between two saves of the learner's weights with --restart learner",
     )
     from rwbr_hw.up_hw import add_arguments
 

@@ -17,12 +17,12 @@ from rwbr_control.modes import MODES
 MODULES = {
     "plant_sim": "rwbr_sim.sim_node",
     "tsmc_controller": "rwbr_control.tsmc_node",
-    "radp_learner": "rwbr_learner.learner_node",
+    "learner": "rwbr_learner.learner_node",
     "recorder": "rwbr_bag.recorder_node",
     "hil_bridge": "rwbr_hw.bridge_node",
 }
 #: nodes ``--restart`` may bring back after they die
-RESTARTABLE = ("radp_learner",)
+RESTARTABLE = ("learner",)
 _NS = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
 
 
@@ -105,20 +105,20 @@ def node_params(opts: UpOptions, log_dir: Path) -> dict[str, dict[str, Any]]:
     out = {
         "plant_sim": sim,
         "tsmc_controller": {"mode": opts.controller, "control_hz": opts.control_hz},
-        "radp_learner": {"mode": opts.controller, "learner_hz": opts.learner_hz},
+        "learner": {"mode": opts.controller, "learner_hz": opts.learner_hz},
     }
-    if "radp_learner" in opts.restart:
+    if "learner" in opts.restart:
         # a restarted learner resumes from the weights it saved last (periodically: a killed
         # process saves nothing on its way out)
-        out["radp_learner"]["weights_file"] = str(log_dir / "radp_learner_weights.json")
-        out["radp_learner"]["save_period"] = opts.save_period
+        out["learner"]["weights_file"] = str(log_dir / "learner_weights.json")
+        out["learner"]["save_period"] = opts.save_period
     if not sim_t and opts.rt_priority > 0:
         # the loop of robot and board: keep it on time when other processes burst
         out["plant_sim"]["rt_priority"] = opts.rt_priority
         out["tsmc_controller"]["rt_priority"] = opts.rt_priority
     if sim_t:
         out["tsmc_controller"]["use_sim_time"] = True
-        out["radp_learner"]["use_sim_time"] = True
+        out["learner"]["use_sim_time"] = True
     for node, extra in opts.extra.items():
         out.setdefault(node, {}).update(extra)
     return out

@@ -1,13 +1,13 @@
 """``rwbr up``: the whole graph as separate processes (what ``ros2 launch`` would do).
 
-Starts ``tsmc_controller`` and ``radp_learner`` (and the recorder with ``record``), waits until
+Starts ``tsmc_controller`` and ``learner`` (and the recorder with ``record``), waits until
 they are discovered, then starts ``plant_sim``; a monitor node in this process follows the
 telemetry, prints a live status line and, at the end, a summary. Every process is stopped
 (SIGINT, then SIGKILL after a timeout) at the end of the episode, on a fall, or on Ctrl-C.
 
 Every node is supervised: when one dies, ``rwbr up`` says which and how (exit code or signal)
 and what follows. The controller goes on with plain TSMC when the learner dies (its last
-correction expires after its horizon); with ``restart=("radp_learner",)`` the learner is
+correction expires after its horizon); with ``restart=("learner",)`` the learner is
 started again and resumes from the weights it saved last. When the controller dies the plant
 drops to zero torque after its ``cmd_timeout``; when plant_sim dies the episode ends.
 
@@ -42,7 +42,7 @@ from rwbr_tools.up.summary import status_line, summarize
 
 #: What follows when a node dies (and is not restarted).
 CONSEQUENCE = {
-    "radp_learner": "tsmc_controller goes on with plain TSMC (the last correction expires "
+    "learner": "tsmc_controller goes on with plain TSMC (the last correction expires "
     "after its horizon)",
     "tsmc_controller": "no more torque commands: plant_sim applies zero torque after its "
     "cmd_timeout",
@@ -56,7 +56,7 @@ STOP_ORDER = [
     "plant_sim",
     "hil_bridge",
     "tsmc_controller",
-    "radp_learner",
+    "learner",
     "recorder",
 ]
 PLANTS = ("plant_sim", "rwbr_board", "hil_bridge")  # one of them dead: the episode ends
@@ -133,7 +133,7 @@ def run_up(opts: UpOptions, out: TextIO = sys.stderr) -> dict[str, Any]:
     old_term = signal.signal(signal.SIGTERM, on_term)
     interrupted = False
     try:
-        for name in hw.first_nodes if hw else ("tsmc_controller", "radp_learner"):
+        for name in hw.first_nodes if hw else ("tsmc_controller", "learner"):
             sup.start(name)
         if opts.record is not None:
             sup.start("recorder")

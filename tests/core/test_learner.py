@@ -10,11 +10,11 @@ from hypothesis import strategies as st
 
 from rwbr_control.tsmc import KappaBounds, Tsmc, TsmcGains
 from rwbr_learner.base import ControlSample
-from rwbr_learner.bases import kappa_from_u_adp, u_adp_interval
+from rwbr_learner.basis_functions import kappa_from_u_adp, u_adp_interval
 from rwbr_learner.config import LearnerConfig
+from rwbr_learner.disturbance_replay import ReplayRun
 from rwbr_learner.factory import make_learner
-from rwbr_learner.radp import RadpLearner
-from rwbr_learner.replay import ReplayRun
+from rwbr_learner.radp import RadpActorCritic
 from rwbr_learner.rs_tsmc import fit_gravity
 from rwbr_tools.episode import EpisodeConfig, run_episode
 
@@ -45,7 +45,7 @@ def test_off_policy_iteration_converges_to_riccati_on_a_linear_plant():
     cfg = LearnerConfig(
         update="irl", window=60.0, refit_period=2.0, explore_std=0.0, pi_iterations=4, ridge=1e-9
     )
-    lrn = RadpLearner(
+    lrn = RadpActorCritic(
         cfg,
         gains=TsmcGains(),
         bounds=KappaBounds(),
@@ -65,7 +65,7 @@ def test_off_policy_iteration_converges_to_riccati_on_a_linear_plant():
     np.testing.assert_allclose(w_c[:3], [SQRT3, SQRT3, 2.0], rtol=0.05, atol=0.05)
     np.testing.assert_allclose(w_a[:2], [-1.0, -SQRT3], rtol=0.05, atol=0.05)
     # Higher-order terms are weakly excited; what matters is the policy over the visited states.
-    from rwbr_learner.bases import actor_basis
+    from rwbr_learner.basis_functions import actor_basis
 
     err = [abs(w_a @ actor_basis(s.x1, s.x2) + s.x1 + SQRT3 * s.x2) for s in data]
     scale = max(abs(s.x1 + SQRT3 * s.x2) for s in data)

@@ -1,6 +1,6 @@
 """Hardware in the loop over real UDP on 127.0.0.1 with real processes: the board emulator
 (``rwbr board``, the firmware's C library in the loop), hil_bridge, tsmc_controller and
-radp_learner over DDS, in real time.
+learner over DDS, in real time.
 
 - ``rwbr up --plant hw --emulate`` balances in both splits with V_c within 10 % of the
   plant_sim run (which reproduces the batch episode: tests/graph/test_graph_sim.py);
@@ -88,7 +88,7 @@ def _start_pc(ros: RosSession, key, listen: int, robot: int) -> tuple[Spinner, C
     args += ["-p", f"robot_port:={robot}", "-p", "diagnostics_hz:=5.0"]
     ros.start_module("rwbr_hw.bridge_node", args, name="hil_bridge")
     ros.start_module("rwbr_control.tsmc_node", [], name="tsmc_controller")
-    ros.start_module("rwbr_learner.learner_node", [], name="radp_learner")
+    ros.start_module("rwbr_learner.learner_node", [], name="learner")
     spin.spin_until(
         lambda: (
             probe.count_subscribers(IMU.name) >= 1

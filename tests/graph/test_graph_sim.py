@@ -1,4 +1,4 @@
-"""The real graph (plant_sim, tsmc_controller, radp_learner as processes over DDS) on sim time:
+"""The real graph (plant_sim, tsmc_controller, learner as processes over DDS) on sim time:
 ``rwbr up --speed 5`` for 20 s of cases 1 and 2 with RS-TSMC reproduces the batch episode."""
 
 from __future__ import annotations

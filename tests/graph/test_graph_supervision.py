@@ -1,5 +1,5 @@
 """``rwbr up`` supervises every node: SIGKILL one mid-run and the summary names it and how it
-died; the learner is brought back by ``--restart radp_learner`` with its saved weights while the
+died; the learner is brought back by ``--restart learner`` with its saved weights while the
 robot keeps balancing; a dead controller is named (the fall that follows is its consequence)."""
 
 from __future__ import annotations
@@ -45,10 +45,10 @@ def _finish(proc: subprocess.Popen, out: Path) -> tuple[dict, str]:
 def test_learner_killed_is_named_and_restarted_with_its_weights(tmp_path):
     env = ros_env(tmp_path)
     proc, out, logs = _start_up(env, tmp_path, "--case", "1", "--duration", "16", "--speed", "2",
-                                "--restart", "radp_learner", "--save-period", "0.5")  # fmt: skip
+                                "--restart", "learner", "--save-period", "0.5")  # fmt: skip
     try:
-        pid = _pid(logs, "radp_learner")
-        weights = logs / "radp_learner_weights.json"
+        pid = _pid(logs, "learner")
+        weights = logs / "learner_weights.json"
         wait_until(weights.exists, 60, what="the learner's first weights save")
         first = weights.stat().st_mtime_ns
         wait_until(lambda: weights.stat().st_mtime_ns != first, 30, what="a later save")
@@ -57,14 +57,14 @@ def test_learner_killed_is_named_and_restarted_with_its_weights(tmp_path):
     finally:
         if proc.poll() is None:
             proc.kill()
-    assert "radp_learner killed by SIGKILL" in text and "restarted" in text, text
-    (event,) = [e for e in summary["events"] if e["node"] == "radp_learner"]
+    assert "learner killed by SIGKILL" in text and "restarted" in text, text
+    (event,) = [e for e in summary["events"] if e["node"] == "learner"]
     assert event["how"] == "killed by SIGKILL" and event["action"] == "restarted"
-    assert summary["restarts"] == {"radp_learner": 1}
+    assert summary["restarts"] == {"learner": 1}
     assert summary["completed"] and not summary["fell"], text
-    logs_text = "".join(p.read_text() for p in logs.glob("radp_learner*.log"))
+    logs_text = "".join(p.read_text() for p in logs.glob("learner*.log"))
     assert "weights loaded from" in logs_text, logs_text  # the new learner resumed
-    assert json.loads((logs / "pids.json").read_text())["radp_learner"] != pid
+    assert json.loads((logs / "pids.json").read_text())["learner"] != pid
 
 
 def test_controller_killed_is_named(tmp_path):

@@ -17,7 +17,7 @@ import yaml
 from rwbr_tools.node_config import SCHEMAS
 
 REPO = Path(__file__).resolve().parents[2]
-NODE_EXES = ("plant_sim", "tsmc_controller", "radp_learner", "hil_bridge", "recorder")
+NODE_EXES = ("plant_sim", "tsmc_controller", "learner", "hil_bridge", "recorder")
 
 
 def _console_scripts() -> dict[str, str]:
@@ -99,7 +99,7 @@ def test_launch_file_names_real_executables_and_params():
     launch = yaml.safe_load((REPO / "launch" / "rwbr.launch.yaml").read_text())["launch"]
     scripts = _console_scripts()
     nodes = [e["node"] for e in launch if "node" in e]
-    assert {n["exec"] for n in nodes} == {"plant_sim", "tsmc_controller", "radp_learner"}
+    assert {n["exec"] for n in nodes} == {"plant_sim", "tsmc_controller", "learner"}
     for n in nodes:
         assert n["pkg"] == "rwbr" and n["exec"] in scripts
         schema = SCHEMAS[n["exec"]]

@@ -220,7 +220,7 @@ def test_hw_launch_file_names_real_executables_and_params():
 
     launch = yaml.safe_load((REPO_ROOT / "launch" / "rwbr_hw.launch.yaml").read_text())["launch"]
     nodes = [e["node"] for e in launch if "node" in e]
-    assert {n["exec"] for n in nodes} == {"hil_bridge", "tsmc_controller", "radp_learner"}
+    assert {n["exec"] for n in nodes} == {"hil_bridge", "tsmc_controller", "learner"}
     setup = (REPO_ROOT / "setup.py").read_text()
     assert "hil_bridge = rwbr_hw.bridge_node:main" in setup
     args = {e["arg"]["name"] for e in launch if "arg" in e}

@@ -20,7 +20,7 @@ pytestmark = pytest.mark.ros
 NODES = {
     "plant_sim": "rwbr_sim.sim_node",
     "tsmc_controller": "rwbr_control.tsmc_node",
-    "radp_learner": "rwbr_learner.learner_node",
+    "learner": "rwbr_learner.learner_node",
     "hil_bridge": "rwbr_hw.bridge_node",
 }
 
@@ -71,11 +71,11 @@ def test_unusable_weights_file_refused_at_start(tmp_path):
     env = ros_env(tmp_path)
     garbage = tmp_path / "w.json"
     garbage.write_text("{not json")
-    code, err = _run(env, NODES["radp_learner"], "-p", f"weights_file:={garbage}")
+    code, err = _run(env, NODES["learner"], "-p", f"weights_file:={garbage}")
     assert code == 2
     _one_clean_line(err, "not a weights file")
     under_a_file = garbage / "w.json"  # its parent is a file: it could never be saved
-    code, err = _run(env, NODES["radp_learner"], "-p", f"weights_file:={under_a_file}")
+    code, err = _run(env, NODES["learner"], "-p", f"weights_file:={under_a_file}")
     assert code == 2
     _one_clean_line(err, "weights_file", "not a directory")
     assert garbage.read_text() == "{not json"  # nothing was overwritten
@@ -92,8 +92,8 @@ def test_running_nodes_stop_cleanly_on_signals(tmp_path, signum):
             "tsmc_controller": ros.start_module(  # a typo: warned about, not fatal
                 NODES["tsmc_controller"], ["--ros-args", "-p", "gainz.alpha0:=1.0"]
             ),
-            "radp_learner": ros.start_module(
-                NODES["radp_learner"], ["--ros-args", "-p", f"weights_file:={weights}"]
+            "learner": ros.start_module(
+                NODES["learner"], ["--ros-args", "-p", f"weights_file:={weights}"]
             ),
         }
         # up and running: each publishes its diagnostics (and the sim steps in real time)

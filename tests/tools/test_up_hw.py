@@ -28,7 +28,7 @@ def test_plan_of_both_splits(tmp_path):
     plan = HwPlan(hw, opts, tmp_path)
     params = node_params(opts, tmp_path)
     plan.update_params(params)
-    assert plan.first_nodes == ("hil_bridge", "tsmc_controller", "radp_learner")
+    assert plan.first_nodes == ("hil_bridge", "tsmc_controller", "learner")
     assert "plant_sim" not in params and params["hil_bridge"]["key_file"] == str(key)
     assert params["hil_bridge"]["robot_host"] == "10.0.0.2"
     assert params["hil_bridge"]["robot_port"] == 5000
@@ -39,7 +39,7 @@ def test_plan_of_both_splits(tmp_path):
     plan2 = HwPlan(hw2, UpOptions(hw=hw2), tmp_path)
     params2 = node_params(UpOptions(hw=hw2), tmp_path)
     plan2.update_params(params2)
-    assert plan2.first_nodes == ("hil_bridge", "radp_learner")
+    assert plan2.first_nodes == ("hil_bridge", "learner")
     assert "tsmc_controller" not in params2 and "key_file" not in params2["hil_bridge"]
     assert params2["hil_bridge"]["allow_unsigned"] is True
     argv = plan2.board_argv()
