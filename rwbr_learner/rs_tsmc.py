@@ -11,12 +11,11 @@ iteration -- but changes what the critic and the actor are:
   recorded data by replaying the lumped disturbance d* of eq. 4 reconstructed from the samples
   (``rwbr_learner.disturbance_replay``). All candidates see the same recorded d*, so their
   comparison is free of disturbance noise, and no exploration is needed. The part of d* that
-  follows the robot's lean, a gravity mismatch gamma sin(x1), is not exogenous: where a one-sided lean
-  shows it, gamma is fitted (:func:`fit_gravity`, an upper bound the data cannot rule out),
+  follows the robot's lean, a gravity mismatch gamma sin(x1), is not exogenous: where a one-sided
+  lean shows it, gamma is fitted (:func:`fit_gravity`, an upper bound the data cannot rule out),
   kept, and replayed as a model (d* + gamma (sin x1 - sin x1_rec)), so a low-gain policy that
-  would lean on a plant with more gravity than nominal is seen to lean. For reporting, the
-  paper's critic W_c^T phi(X) (eq. 20) is also fitted to the same data by the integral
-  Bellman equation.
+  would lean on a plant with more gravity than nominal is seen to lean. For reporting, the paper's
+  critic W_c^T phi(X) (eq. 20) is also fitted to the same data by the integral Bellman equation.
 * Actor: kappa = [k, k] with k = lo + (hi - lo) clip((e - e0) / (e1 - e0), 0, 1), a monotone
   schedule on the envelope e of |s| (low gains while |s| is small, higher when it grows): the
   state-dependent correction that the reproduction notes found to pay. theta = (lo, hi, e0, e1)
