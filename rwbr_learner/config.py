@@ -37,6 +37,11 @@ class LearnerConfig:
     # over which the gravity fit is weighed in from 0 to 1
     gravity_shrink: float = 1e-3  # adp: rad^2, ridge that shrinks the gravity fit towards 0
     gravity_max: float = 15.0  # adp: 1/s^2, the largest gravity mismatch the fit may return
+    gain_spread: float = 0.15  # adp: input-gain hypotheses b - 1 in {-x, 0, +x} (0: off)
+    gain_worst: bool = False  # adp: combine the hypotheses' regrets by max (else by mean)
+    lean_guard_tau: float = 1.0  # adp: s, running mean of x1 for the lean guard (0: off)
+    lean_guard: tuple[float, float] = (0.12, 0.25)  # adp: rad, |mean x1| over which the
+    # lean guard raises the safety floor from kappa_min to its top (as safety_x1 does for |x1|)
     fall_angle: float = 1.0471975511965976  # rad: replayed |x1| past this costs infinity
     ridge: float = 1e-3  # Tikhonov regularisation of every least-squares fit
     max_weight_norm: float = 1e3  # weights are scaled back to this norm (boundedness)
@@ -83,10 +88,15 @@ class LearnerConfig:
             "fall_angle",
             "gravity_fit",
             "gravity_shrink",
+            "gain_spread",
+            "lean_guard_tau",
         ):
             v = getattr(self, name)
             if not (math.isfinite(v) and v >= 0):
                 raise ValueError(f"learner {name} must be finite and >= 0, got {v!r}")
+        g0, g1 = self.lean_guard
+        if not (0.0 <= g0 < g1):
+            raise ValueError(f"learner lean_guard must be 0 <= lo < hi, got {self.lean_guard!r}")
         lo, hi = self.safety_x1
         if not (0.0 <= lo < hi):
             raise ValueError(f"learner safety_x1 must be 0 <= lo < hi, got {self.safety_x1!r}")

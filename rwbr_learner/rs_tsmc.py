@@ -128,6 +128,7 @@ class RsTsmcLearner(LearnerBase):
         super().reset()
         self.samples: deque[tuple[float, float, float, float, float]] = deque()
         self.env_hist: deque[tuple[float, float]] = deque()
+        self.lean_ema = 0.0
         self.theta = np.array([0.0, 0.0, 0.6, 1.6])  # plain TSMC until the first iteration
         self.env = 0.0
         self.last_refit = -math.inf
@@ -139,6 +140,7 @@ class RsTsmcLearner(LearnerBase):
         self.last_cost = math.nan
         self.regret_hist: deque[np.ndarray] = deque()
         self.gamma = 0.0
+        self._n_hyp = 1
         self.improvement = 0.0
         self.w_c = np.zeros(7)
 
@@ -158,13 +160,14 @@ class RsTsmcLearner(LearnerBase):
             _, x1, _, s, _ = self.samples[-1]
             a = min(1.0, self.dt / self.cfg.env_tau)
             self.env = (1.0 - a) * self.env + a * s * s
+            self.lean_ema = (1.0 - self._lean_alpha()) * self.lean_ema + self._lean_alpha() * x1
             self.env_hist.append((self.samples[-1][0], self.env))
             while self.env_hist and self.env_hist[0][0] < t - self.cfg.window - 1.0:
                 self.env_hist.popleft()
         else:
             x1 = 0.0
         k = float(schedule_kappa(np.array(math.sqrt(self.env)), *self.theta))
-        floor = self._safety_floor(x1)
+        floor = self._safety_floor(x1, self.lean_ema)
         kappa = self.bounds.clamp((max(k, floor[0]), max(k, floor[1])))
         data_span = (self.samples[-1][0] - self.samples[0][0]) if self.samples else 0.0
         refit = (
@@ -218,9 +221,18 @@ class RsTsmcLearner(LearnerBase):
 
     # --- internals ------------------------------------------------------------------------
 
-    def _safety_floor(self, x1: float) -> tuple[float, float]:
+    def _lean_alpha(self) -> float:
+        """Weight of one learner tick in the running mean of x1 (0: the lean guard is off)."""
+        tau = self.cfg.lean_guard_tau
+        return min(1.0, self.dt / tau) if tau > 0.0 else 0.0
+
+    def _safety_floor(self, x1: float, lean: float = 0.0) -> tuple[float, float]:
         lo_x, hi_x = self.cfg.safety_x1
         w = min(1.0, max(0.0, (abs(x1) - lo_x) / (hi_x - lo_x)))
+        if self._lean_alpha() > 0.0:  # lean guard: a one-sided mean of x1 raises the floor too
+            g0, g1 = self.cfg.lean_guard
+            held = min(abs(lean), abs(x1)) if lean * x1 > 0.0 else 0.0  # still leaning that way
+            w = max(w, min(1.0, max(0.0, (held - g0) / (g1 - g0))))
         top = self.cfg.safety_kappa
         b = self.bounds
         return (
@@ -274,8 +286,16 @@ class RsTsmcLearner(LearnerBase):
                 c.gravity_max,
             )
             self.gamma = max(self.gamma, g)  # a plant parameter: once seen, kept
+        # Input-gain hypotheses (eq. 4's input gain is 1 only for the nominal plant): each
+        # candidate is replayed under d* + beta (u - u_rec) for beta in {-spread, 0, +spread}.
+        spread = self.cfg.gain_spread
+        betas = (0.0, -spread, spread) if spread > 0.0 else (0.0,)
+        self._n_hyp = len(betas)
+        n_c = len(cand)
+        cand = np.vstack([cand] * len(betas))
+        beta = np.repeat(np.array(betas), n_c)
         gamma = np.full(len(cand), self.gamma)
-        model = (np.zeros(len(cand)), gamma, u_rec, s_rec) if self.gamma > 0.0 else None
+        model = (beta, gamma, u_rec, s_rec) if (self.gamma > 0.0 or spread > 0.0) else None
         # The evaluation is spread over ``eval_chunks`` learner ticks (same data snapshot), so
         # that no single tick of the 25 Hz loop carries the whole replay.
         self._job = ReplayRun(
@@ -306,15 +326,17 @@ class RsTsmcLearner(LearnerBase):
         if not job.done:
             return
         self._job = None
-        self._select(job.costs())
+        costs = job.costs().reshape(self._n_hyp, -1)
+        regret = np.array([relative_regret(c) for c in costs])
+        agg = np.max(regret, axis=0) if self.cfg.gain_worst else np.mean(regret, axis=0)
+        self._select(agg, costs[0])
         self._fit_critic(*self._job_data)
 
-    def _select(self, all_costs: np.ndarray) -> None:
+    def _select(self, regret: np.ndarray, all_costs: np.ndarray) -> None:
         """Pick the policy from the replayed costs (last entry: the current policy). A
         candidate's score is its worst relative regret over the last ``memory`` evaluations,
         so a policy that did badly on a recent window is not taken back at once (dithering
         between a low-gain policy and the lean it causes on a plant with more gravity)."""
-        regret = relative_regret(all_costs)
         self.regret_hist.append(regret[:-1])
         while len(self.regret_hist) > self.cfg.memory:
             self.regret_hist.popleft()

@@ -157,6 +157,12 @@ def test_bad_learner_settings_are_refused():
         LearnerConfig(memory=0)
     with pytest.raises(ValueError, match="gravity_fit"):
         LearnerConfig(gravity_fit=math.nan)
+    with pytest.raises(ValueError, match="gain_spread"):
+        LearnerConfig(gain_spread=-0.1)
+    with pytest.raises(ValueError, match="lean_guard"):
+        LearnerConfig(lean_guard=(0.3, 0.1))
+    with pytest.raises(ValueError, match="lean_guard_tau"):
+        LearnerConfig(lean_guard_tau=math.inf)
     with pytest.raises(ValueError, match="mode"):
         make_learner("pid")
     lrn = make_learner("rs-tsmc")
@@ -225,3 +231,43 @@ def test_gravity_fit_reads_a_lean_and_ignores_no_lean():
     half = np.where(t < 5.0, lean, 0.0)
     g = fit_gravity(6.0 * np.sin(half) + e, half, DT, 4.0, 0.1, (0.3, 0.7), 1e-3, 15.0)
     assert 0.0 < g < 0.6 * 6.0
+
+
+def _held_lean(lrn, x1: float, seconds: float) -> tuple[float, float]:
+    """Feed a learner a robot held still at roll x1 with a policy of the lowest gains."""
+    lrn.theta = np.array([-0.8, -0.8, 0.6, 1.6])
+    lrn.last_refit = math.inf  # no policy iteration: only the live floor acts
+    out = (0.0, 0.0)
+    for k in range(round(seconds / 0.04)):
+        t = 0.04 * k
+        lrn.observe(ControlSample(t, x1, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0))
+        out = lrn.tick(t).kappa
+    return out
+
+
+def test_lean_guard_raises_the_floor_on_a_held_lean_only():
+    # |x1| = 0.3 is below the |x1| floor (0.35-0.55 rad); held for 3 s on one side, the lean
+    # guard raises kappa to the floor's top (0, plain TSMC); a brief or a small lean does not
+    assert _held_lean(make_learner("rs-tsmc"), 0.3, 3.0) == pytest.approx((0.0, 0.0), abs=1e-6)
+    assert _held_lean(make_learner("rs-tsmc"), -0.3, 3.0) == pytest.approx((0.0, 0.0), abs=1e-6)
+    assert max(_held_lean(make_learner("rs-tsmc"), 0.3, 0.1)) < -0.7
+    assert max(_held_lean(make_learner("rs-tsmc"), 0.1, 3.0)) == pytest.approx(-0.8)
+    off = make_learner("rs-tsmc", LearnerConfig(lean_guard_tau=0.0))
+    assert max(_held_lean(off, 0.3, 3.0)) == pytest.approx(-0.8)
+
+
+def test_input_gain_hypotheses_replay_the_recorded_policy_exactly():
+    # beta (u - u_rec) vanishes for the recorded policy: its replayed cost is the same under
+    # every input-gain hypothesis, while another policy's cost depends on the hypothesis
+    e = _exogenous(500)
+    x1, x2, u, _ = _closed_loop(0.4, 0.0, e)
+    d_star = np.diff(x2) / DT - u[:-1]
+    betas = np.array([0.0, -0.15, 0.15])
+    theta = np.array([[0.4, 0.4, 0.6, 1.6]] * 3 + [[-0.8, -0.8, 0.6, 1.6]] * 3)
+    model = (np.tile(betas, 2), np.zeros(6), u[:-1], np.sin(x1[:-1]))
+    run = ReplayRun(x1[0], x2[0], d_star, DT, 2, TsmcGains(), theta, 0.2, 0.0, (1.0, 1.0), 1.0,
+                    1.0, None, model)  # fmt: skip
+    run.advance(len(d_star))
+    c = run.costs()
+    assert c[1] == pytest.approx(c[0], rel=1e-9) and c[2] == pytest.approx(c[0], rel=1e-9)
+    assert abs(c[4] - c[3]) > 1e-3 * c[3] and abs(c[5] - c[3]) > 1e-3 * c[3]

@@ -13,13 +13,14 @@ from rwbr_tools.episode import EpisodeConfig, run_episode
 
 #: Every setting the default (adp) learner reads, with its value moved by -25 % and +25 %.
 #: Integers round to the nearest whole value that differs; safety_kappa (0 by default) moves by
-#: +-25 % of the width of K (0.4); the ranges safety_x1 and lean_fraction move both ends.
+#: +-25 % of the width of K (0.4); the ranges safety_x1, lean_fraction and lean_guard move both
+#: ends.
 BASE = LearnerConfig()
 
 
 def _moved(name: str, f: float) -> object:
     v = getattr(BASE, name)
-    if name in ("safety_x1", "lean_fraction"):
+    if name in ("safety_x1", "lean_fraction", "lean_guard"):
         return (v[0] * f, v[1] * f)
     if name == "safety_kappa":
         return v + (f - 1.0) * 1.6
@@ -44,6 +45,9 @@ SETTINGS = (
     "lean_fraction",
     "gravity_shrink",
     "gravity_max",
+    "gain_spread",
+    "lean_guard_tau",
+    "lean_guard",
     "fall_angle",
 )
 VARIANTS = [(n, f) for n in SETTINGS for f in (0.75, 1.25)]
