@@ -27,6 +27,12 @@
       - 0.7
       gravity_shrink: 0.001
       gravity_max: 15.0
+      gain_spread: 0.15
+      gain_worst: false
+      lean_guard_tau: 1.0
+      lean_guard:
+      - 0.12
+      - 0.25
       fall_angle: 1.0471975511965976
       ridge: 0.001
       max_weight_norm: 1000.0
