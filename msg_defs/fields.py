@@ -25,6 +25,7 @@ CONTROL_FIELDS: tuple[str, ...] = (
     "rejected_state",  # count of state samples refused so far
     "mode",  # controller mode index, see rwbr_control.modes
     "V_c_effort",  # running sum of r u^2 dt (the effort part of eq. 11, exact as in the batch)
+    "kappa_age",  # s from the stamp of the applied correction to this sample's (NaN: none)
 )
 
 LEARNER_FIELDS: tuple[str, ...] = (

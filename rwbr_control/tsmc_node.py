@@ -73,6 +73,7 @@ class ControllerNode(Node):
         self.last_tick_stamp = -1
         self._last_out: tuple[JointState, JointState] | None = None
         self.counts: Counter[str] = Counter()
+        self._bad_reported = 0  # state_stale + state_rejected at the last diagnostics
         self.cost = CostAccumulator(cfg["q_diag"], cfg["r"])
         self.ticks = 0
         self.valid_ticks = 0
@@ -189,6 +190,9 @@ class ControllerNode(Node):
             "rejected_state": float(self.counts["state_rejected"]),
             "mode": float(mode_index(cfg["mode"])),
             "V_c_effort": self.cost.effort,
+            "kappa_age": (stamp - self.hold.current.stamp_ns) * 1e-9
+            if valid and self.hold.current is not None
+            else math.nan,
         }
         cmd = effort_cmd_msg(stamp, out.tau)
         tel = named_vector_msg(stamp, CONTROL_FIELDS, values)
@@ -230,7 +234,16 @@ class ControllerNode(Node):
             (self.get_clock().now().nanoseconds - self.latest.stamp_ns) * 1e-9
             > self.params.config["state_timeout"]
         )
-        level, text = (WARN, "state stale: not commanding") if stale else (OK, "running")
+        # a fault shorter than the diagnostics period is still reported: the periods without a
+        # fresh, valid state since the last report
+        bad = self.counts["state_stale"] + self.counts["state_rejected"]
+        missed, self._bad_reported = bad - self._bad_reported, bad
+        if stale:
+            level, text = WARN, "state stale: not commanding"
+        elif missed:
+            level, text = WARN, f"state stale or invalid since the last report ({missed} events)"
+        else:
+            level, text = OK, "running"
         return [status_msg("tsmc_controller: loop", level, text, values)]
 
     def shutdown(self) -> None:

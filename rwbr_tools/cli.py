@@ -17,6 +17,7 @@ TOOL_MODULES: tuple[str, ...] = (
     "rwbr_tools.experiment_cli",
     "rwbr_tools.sweep_cli",
     "rwbr_tools.up.cli",
+    "rwbr_tools.chaos.cli",
     "rwbr_bag.cli",
 )
 

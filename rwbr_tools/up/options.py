@@ -136,3 +136,15 @@ def node_argv(name: str, params: dict[str, Any], opts: UpOptions) -> list[str]:
     for f in opts.params_files:
         argv += ["--params-file", str(f)]
     return argv + ros_args(params)
+
+
+def node_command(name: str, opts: UpOptions, params: dict[str, dict[str, Any]]) -> list[str]:
+    """The command line of node ``name`` of the graph of ``opts`` (``params``: node_params);
+    the recorder records the graph into ``opts.record``."""
+    if name != "recorder":
+        return node_argv(name, params[name], opts)
+    argv = [sys.executable, "-m", MODULES["recorder"], "--output", str(opts.record)]
+    argv += ["--ros-args", *graph_remaps(opts)]
+    if opts.on_sim_time:
+        argv += ["-p", "use_sim_time:=true"]
+    return argv

@@ -29,7 +29,7 @@ from typing import Any, TextIO
 
 from msg_defs import CONTROL_TELEMETRY, GAIN_CORRECTION, IMU
 from rwbr_tools.up.monitor import Monitor
-from rwbr_tools.up.options import MODULES, UpOptions, graph_remaps, node_argv, node_params
+from rwbr_tools.up.options import UpOptions, node_command, node_params
 from rwbr_tools.up.processes import (
     Death,
     Proc,
@@ -56,14 +56,7 @@ def _launcher(opts: UpOptions, env: dict[str, str], log_dir: Path) -> Any:
     params = node_params(opts, log_dir)
 
     def start(name: str) -> Proc:
-        if name == "recorder":
-            argv = [sys.executable, "-m", MODULES["recorder"], "--output", str(opts.record)]
-            argv += ["--ros-args", *graph_remaps(opts)]
-            if opts.on_sim_time:
-                argv += ["-p", "use_sim_time:=true"]
-        else:
-            argv = node_argv(name, params[name], opts)
-        return start_proc(name, argv, env, log_dir)
+        return start_proc(name, node_command(name, opts, params), env, log_dir)
 
     return start
 
