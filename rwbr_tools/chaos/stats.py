@@ -14,8 +14,9 @@ the corrections the probe received (same values, that stamp within 1 us) and jud
 message's own* stamp and horizon, independently of the controller's decision. Without
 ``kappa_age`` (NaN) the freshest received correction with those values and a stamp not after
 ``t`` is taken: the smallest possible age, so a step counted stale was certainly stale. An
-applied correction that matches no received one is counted as ``unmatched`` (the probe missed
-it: the check could not be made).
+applied correction that matches no received one (the probe lost it on a lossy link while the
+controller got it) is counted as ``unmatched`` and judged by the age the controller reports
+against the horizon of the received corrections (the learner gives all the same one).
 """
 
 from __future__ import annotations
@@ -63,6 +64,7 @@ def check_stale(control: Sequence[ControlRow], kappas: Sequence[KappaRow]) -> St
     for k in sorted(kappas, key=lambda k: k.stamp_ns):
         by_value.setdefault((k.d_alpha1, k.d_beta1), []).append(k)
     stamps = {v: [k.stamp_ns for k in rows] for v, rows in by_value.items()}
+    horizon = max((k.horizon_s for k in kappas), default=None)
     applied = stale = unmatched = 0
     max_age = 0.0
     for row in control:
@@ -72,6 +74,9 @@ def check_stale(control: Sequence[ControlRow], kappas: Sequence[KappaRow]) -> St
         k = _applied_correction(row, by_value, stamps)
         if k is None:
             unmatched += 1
+            if math.isfinite(row.kappa_age) and horizon is not None:
+                max_age = max(max_age, row.kappa_age)
+                stale += row.kappa_age > horizon + 1e-9
             continue
         age = (row.stamp_ns - k.stamp_ns) * 1e-9
         max_age = max(max_age, age)

@@ -49,7 +49,8 @@ def test_every_scenario_ran_and_printed_its_line(chaos):
         assert f"{name}: " in res.stdout
         assert r["fell"] == r["expected_fall"], r  # no fall except where it is the outcome
         assert r["stale_applied"] == 0, r
-        assert r["corrections_unmatched"] == 0, r  # every applied correction was checked
+        if name not in ("loss_10", "loss_30", "recorder_kill"):  # the probe lost none
+            assert r["corrections_unmatched"] == 0, r
     assert [n for n, r in by_name.items() if r["expected_fall"]] == ["controller_kill"]
     assert res.returncode == 0, res.stdout + res.stderr
 
@@ -146,3 +147,22 @@ def test_not_root_is_a_one_line_error(tmp_path):
                          text=True, timeout=60)  # fmt: skip
     assert res.returncode == 2, res.stderr
     assert res.stderr.strip() == "rwbr chaos: needs root (network namespaces and iptables)"
+
+
+def test_link_check_sees_the_publishers_of_a_graph(tmp_path):
+    env = ros_env(tmp_path)
+    check = [sys.executable, "-m", "rwbr_tools.chaos.link_check", "--timeout", "20",
+             "--topics", "imu"]  # fmt: skip
+    none = subprocess.run([*check[:4], "1"], env=env, cwd=REPO_ROOT, capture_output=True,
+                          text=True, timeout=60)  # fmt: skip
+    assert none.returncode == 1 and "/rwbr/control/telemetry: 0 publisher(s)" in none.stdout
+    sim = subprocess.Popen([sys.executable, "-m", "rwbr_sim.sim_node"], env=env, cwd=REPO_ROOT,
+                           stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)  # fmt: skip
+    try:
+        res = subprocess.run(check, env=env, cwd=REPO_ROOT, capture_output=True, text=True,
+                             timeout=60)  # fmt: skip
+    finally:
+        sim.terminate()
+        sim.wait(10)
+    assert res.returncode == 0, res.stdout + res.stderr
+    assert "/rwbr/imu: 1 publisher(s)" in res.stdout

@@ -68,3 +68,10 @@ def test_times_fractions_and_counts():
     assert last_before(cmds, 0) is None
     assert missing_sequence([3, 4, 6, 9]) == 3
     assert missing_sequence([]) == 0
+
+
+def test_unmatched_corrections_are_judged_by_their_reported_age():
+    rows = [ControlRow(300 * MS, True, 0.7, 0.7, 0.05), ControlRow(320 * MS, True, 0.7, 0.7, 0.15)]
+    c = check_stale(rows, _kappas())
+    assert (c.applied, c.stale, c.unmatched) == (2, 1, 2)
+    assert math.isclose(c.max_age_s, 0.15)
