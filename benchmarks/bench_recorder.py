@@ -5,6 +5,7 @@ msg_defs topic except /diagnostics at its nominal rate times a scale) as separat
 over DDS, on a private ROS domain, and compares what was published with what the bag holds.
 
     .venv/bin/python benchmarks/bench_recorder.py [--standard-s 10] [--scales 1 5 10 20 40]
+    .venv/bin/python benchmarks/bench_recorder.py --rate 5000 --sustain-s 60   # the goal
 
 Prints figures; it is not a test. The publisher is a Python process too, so at high scales the
 publisher's own rate (printed) may be the limit rather than the recorder.
@@ -16,15 +17,18 @@ import argparse
 import json
 import sys
 import tempfile
+import time
 from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[1]
 sys.path[:0] = [str(REPO), str(REPO / "tests" / "support")]
 
+from fixtures_publisher import default_topics, rate_of  # noqa: E402
 from ros_helpers import RosSession  # noqa: E402
 
 from msg_defs import DIAGNOSTICS  # noqa: E402
 from rwbr_bag.metadata import read_metadata  # noqa: E402
+from rwbr_tools.up.processes import cpu_seconds  # noqa: E402
 
 PUBLISHER = REPO / "tests" / "support" / "fixtures_publisher.py"
 
@@ -40,8 +44,10 @@ def run(tmp: Path, scale: float, duration: float) -> dict[str, float]:
             ["--duration", str(duration), "--rate-scale", str(scale), "--manifest", str(manifest),
              "--wait-subscribers", "20"],
         )  # fmt: skip
+        cpu0, t0 = cpu_seconds(rec.pid), time.monotonic()
         if pub.wait(timeout=duration + 120) != 0:
             raise RuntimeError(pub.output())
+        cpu = (cpu_seconds(rec.pid) - cpu0) / (time.monotonic() - t0)
         if rec.stop(timeout=30) not in (0, 1):
             raise RuntimeError(rec.output())
     man = json.loads(manifest.read_text())
@@ -58,6 +64,7 @@ def run(tmp: Path, scale: float, duration: float) -> dict[str, float]:
     }
     return {
         "lost_by_topic": lost_by_topic,  # type: ignore[dict-item]
+        "recorder_cpu_percent": 100.0 * cpu,
         "scale": scale,
         "published": n_pub,
         "recorded": n_rec,
@@ -75,7 +82,25 @@ def main() -> int:
     p.add_argument("--standard-s", type=float, default=10.0, help="length of the standard run")
     p.add_argument("--scales", type=float, nargs="+", default=[5.0, 10.0, 20.0, 40.0])
     p.add_argument("--burst-s", type=float, default=3.0, help="length of each throughput run")
+    p.add_argument(
+        "--rate",
+        type=float,
+        default=None,
+        help="instead: one run at this many msg/s in total (every topic scaled alike)",
+    )
+    p.add_argument("--sustain-s", type=float, default=60.0, help="length of the --rate run")
     args = p.parse_args()
+    if args.rate is not None:
+        nominal = sum(rate_of(t) for t in default_topics())
+        with tempfile.TemporaryDirectory(prefix="bench_recorder_") as d:
+            r = run(Path(d) / "rate", args.rate / nominal, args.sustain_s)
+        print(
+            f"{args.rate:.0f} msg/s asked for {args.sustain_s:.0f} s: published {r['published']} "
+            f"in {r['elapsed_s']:.1f} s ({r['published'] / r['elapsed_s']:.0f} msg/s), recorded "
+            f"{r['recorded']}, lost {r['lost']} {r['lost_by_topic'] or ''}, "
+            f"{r['disk_MB_per_s']:.2f} MB/s to disk, recorder CPU {r['recorder_cpu_percent']:.0f} %"
+        )
+        return 0 if r["lost"] == 0 else 1
     with tempfile.TemporaryDirectory(prefix="bench_recorder_") as d:
         std = run(Path(d) / "standard", 1.0, args.standard_s)
         print(
