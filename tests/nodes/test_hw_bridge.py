@@ -22,29 +22,9 @@ from rwbr_hw.link import BOARD_COMPONENT, BOARD_SYSTEM, LinkTx
 pytestmark = pytest.mark.ros
 
 
-@pytest.fixture
-def context(tmp_path, monkeypatch):
-    import rclpy
-    from rclpy.context import Context
-    from rclpy.signals import SignalHandlerOptions
-
-    env = ros_env(tmp_path)
-    for k in ("ROS_DOMAIN_ID", "ROS_LOG_DIR", "ROS_AUTOMATIC_DISCOVERY_RANGE"):
-        monkeypatch.setenv(k, env[k])
-    made = []
-
-    def make(*params: str):
-        ctx = Context()
-        args = ["prog", "--ros-args"]
-        for p in params:
-            args += ["-p", p]
-        rclpy.init(args=args, context=ctx, signal_handler_options=SignalHandlerOptions.NO)
-        made.append(ctx)
-        return ctx
-
-    yield make
-    for ctx in made:
-        rclpy.try_shutdown(context=ctx)
+def _p(*params: str) -> list[str]:
+    """``-p`` arguments for ``NAME:=VALUE`` strings."""
+    return [a for p in params for a in ("-p", p)]
 
 
 def _bridge(ctx):
@@ -72,12 +52,12 @@ def test_bad_parameters_refuse_to_start(context, tmp_path):
     ]
     for params, reason in cases:
         with pytest.raises(ValueError, match=reason):
-            _bridge(context(*params))
+            _bridge(context(*_p(*params)))
     with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as busy:
         busy.bind(("127.0.0.1", 0))
         taken = busy.getsockname()[1]
         with pytest.raises(ValueError, match=f"cannot listen on 127.0.0.1:{taken}"):
-            _bridge(context(f"listen_port:={taken}", f"key_file:={key}"))
+            _bridge(context(*_p(f"listen_port:={taken}", f"key_file:={key}")))
 
 
 def test_process_exit_code_2_with_one_line(tmp_path):
@@ -103,7 +83,9 @@ def test_send_errors_are_counted_and_reported_not_fatal(context):
 
     # sending to the broadcast address without SO_BROADCAST fails (EACCES) on every heartbeat
     ctx = context(
-        "robot_host:=255.255.255.255", "allow_unsigned:=true", f"listen_port:={free_udp_port()}"
+        *_p(
+            "robot_host:=255.255.255.255", "allow_unsigned:=true", f"listen_port:={free_udp_port()}"
+        )
     )
     node = _bridge(ctx)
     ex = SingleThreadedExecutor(context=ctx)
@@ -137,9 +119,7 @@ def test_datagrams_over_udp_published_or_refused(context, tmp_path):
     board.bind(("127.0.0.1", 0))
     listen = free_udp_port()
     ctx = context(
-        f"key_file:={key}",
-        f"listen_port:={listen}",
-        f"robot_port:={board.getsockname()[1]}",
+        *_p(f"key_file:={key}", f"listen_port:={listen}", f"robot_port:={board.getsockname()[1]}")
     )
     node = _bridge(ctx)
     got: list[float] = []

@@ -9,7 +9,6 @@ from pathlib import Path
 
 import pytest
 import yaml
-from ros_helpers import ros_env
 
 from msg_defs.conversions import imu_msg, kappa_msg
 from rwbr_control.controller_params import CONTROLLER_SCHEMA
@@ -18,28 +17,6 @@ from rwbr_tools.node_config import SCHEMAS
 
 pytestmark = pytest.mark.ros
 S = 1_000_000_000
-
-
-@pytest.fixture
-def context(tmp_path, monkeypatch):
-    import rclpy
-    from rclpy.context import Context
-    from rclpy.signals import SignalHandlerOptions
-
-    env = ros_env(tmp_path)
-    for k in ("ROS_DOMAIN_ID", "ROS_LOG_DIR", "ROS_AUTOMATIC_DISCOVERY_RANGE"):
-        monkeypatch.setenv(k, env[k])
-    made = []
-
-    def make(args=None):
-        ctx = Context()
-        rclpy.init(args=args, context=ctx, signal_handler_options=SignalHandlerOptions.NO)
-        made.append(ctx)
-        return ctx
-
-    yield make
-    for ctx in made:
-        rclpy.try_shutdown(context=ctx)
 
 
 def controller(ctx):
@@ -134,7 +111,7 @@ def test_params_file_is_read(context, tmp_path):
             }
         )
     )
-    node = controller(context(["prog", "--ros-args", "--params-file", str(f)]))
+    node = controller(context("--params-file", str(f)))
     try:
         cfg = node.params.config
         assert cfg["mode"] == "tsmc" and cfg["gains"].alpha0 == 4.0
@@ -149,7 +126,7 @@ def test_bad_params_file_refuses_to_start(context, tmp_path):
         yaml.safe_dump({"/**/tsmc_controller": {"ros__parameters": {"gains": {"beta1": -2.0}}}})
     )
     with pytest.raises(ValueError, match="beta1"):
-        controller(context(["prog", "--ros-args", "--params-file", str(f)]))
+        controller(context("--params-file", str(f)))
 
 
 def test_learner_reset_mode_switch_and_weights(context, tmp_path):
@@ -158,7 +135,7 @@ def test_learner_reset_mode_switch_and_weights(context, tmp_path):
     from rwbr_learner.learner_node import LearnerNode
 
     wf = tmp_path / "w.json"
-    ctx = context(["prog", "--ros-args", "-p", f"weights_file:={wf}", "-p", "mode:=tsmc"])
+    ctx = context("-p", f"weights_file:={wf}", "-p", "mode:=tsmc")
     node = LearnerNode(context=ctx)
     try:
         got = []
