@@ -15,6 +15,11 @@ setup(
         (f"share/{PACKAGE}", ["package.xml"]),
         (f"share/{PACKAGE}/config", glob("config/*.yaml")),
         (f"share/{PACKAGE}/launch", glob("launch/*.yaml")),
+        # the board's C library, built by `rwbr board` (rwbr_hw.firmware) from the share folder
+        (f"share/{PACKAGE}/firmware", glob("firmware/*.[ch]")),
+        (f"share/{PACKAGE}/firmware/mavlink", glob("firmware/mavlink/*.h")),
+        (f"share/{PACKAGE}/firmware/mavlink/rwbr", glob("firmware/mavlink/rwbr/*.h")),
+        (f"share/{PACKAGE}/firmware/mavlink/minimal", glob("firmware/mavlink/minimal/*.h")),
     ],
     install_requires=["setuptools"],
     zip_safe=True,
@@ -27,9 +32,9 @@ setup(
             "rwbr = rwbr_tools.cli:main",
             "plant_sim = rwbr_sim.sim_node:main",
             "tsmc_controller = rwbr_control.tsmc_node:main",
-            "radp_learner = rwbr_learner.learner_node:main",
+            "learner = rwbr_learner.learner_node:main",
             "recorder = rwbr_bag.recorder_node:main",
-            "hil_bridge = rwbr_sim.hil_bridge:main",
+            "hil_bridge = rwbr_hw.bridge_node:main",
         ],
     },
 )

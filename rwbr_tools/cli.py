@@ -18,6 +18,7 @@ TOOL_MODULES: tuple[str, ...] = (
     "rwbr_tools.sweep_cli",
     "rwbr_tools.up.cli",
     "rwbr_tools.chaos.cli",
+    "rwbr_hw.cli",
     "rwbr_bag.cli",
 )
 

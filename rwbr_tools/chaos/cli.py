@@ -31,7 +31,7 @@ def register(subparsers: Any) -> None:
         "chaos",
         help="fault scenarios on the graph split over two network namespaces (root)",
         description="Run each scenario on the real graph, the robot (plant_sim, "
-        "tsmc_controller, recorder) and the PC (radp_learner) in two network namespaces "
+        "tsmc_controller, recorder) and the PC (learner) in two network namespaces "
         "joined by a veth pair; print one line per scenario and write the JSON.",
     )
     p.add_argument("--json", type=Path, default=None, metavar="PATH", help="write the results")

@@ -1,7 +1,7 @@
 """The rwbr graph split over the two hosts of rwbr_tools.chaos.netns, in real time.
 
 robot: plant_sim, tsmc_controller, recorder (and the imu_relay shim where a scenario needs it);
-pc: radp_learner. Each node is the real node process that ``rwbr up`` starts (same command line,
+pc: learner. Each node is the real node process that ``rwbr up`` starts (same command line,
 rwbr_tools.up.options), prefixed with ``ip netns exec`` and given its side's DDS environment;
 every node is supervised (rwbr_tools.up.processes.Supervisor). This process (the harness) runs
 on the robot side and follows the graph with a :class:`ChaosProbe`.
@@ -27,7 +27,7 @@ SIDE = {
     "tsmc_controller": "robot",
     "recorder": "robot",
     "imu_relay": "robot",
-    "radp_learner": "pc",
+    "learner": "pc",
 }
 RELAY_MODULE = "rwbr_tools.chaos.relay"
 
@@ -60,7 +60,7 @@ class TwoHostGraph:
         self.log_dir.mkdir(parents=True, exist_ok=True)
         self.sup = Supervisor(self._start, restart=self.opts.restart)
         self.sup.start("tsmc_controller")
-        self.sup.start("radp_learner")
+        self.sup.start("learner")
         if self.opts.record is not None:
             self.sup.start("recorder")
         if self.relay:

@@ -1,6 +1,6 @@
 """Two hosts on one machine: two network namespaces joined by a veth pair (needs root).
 
-"robot" (plant_sim or the bridge, tsmc_controller, recorder) and "pc" (radp_learner) each get
+"robot" (plant_sim or the bridge, tsmc_controller, recorder) and "pc" (learner) each get
 their own network stack; the only path between them is the veth pair, so DDS traffic between
 the robot and the PC crosses a link that iptables can degrade or cut:
 

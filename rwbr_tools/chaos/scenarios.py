@@ -39,9 +39,9 @@ BAD_PARAMS: tuple[tuple[str, str, Any], ...] = (
     ("tsmc_controller", "state_timeout", -0.05),
     ("tsmc_controller", "mode", "bogus"),
     ("tsmc_controller", "gains.alpha0", "fast"),
-    ("radp_learner", "kappa_horizon", -0.1),
-    ("radp_learner", "kappa_horizon", math.inf),
-    ("radp_learner", "learner_hz", 5.0),
+    ("learner", "kappa_horizon", -0.1),
+    ("learner", "kappa_horizon", math.inf),
+    ("learner", "learner_hz", 5.0),
 )
 
 
@@ -178,15 +178,15 @@ def _fallback_and_recovery(p: ChaosProbe, t0: int, t1: int) -> tuple[float | Non
 
 def learner_kill(ctx: Context) -> dict[str, Any]:
     """SIGKILL the learner; ``rwbr up``'s supervisor restarts it from its saved weights."""
-    g = _graph(ctx, "learner_kill", restart=("radp_learner",), save_period=0.5)
-    weights = g.log_dir / "radp_learner_weights.json"
+    g = _graph(ctx, "learner_kill", restart=("learner",), save_period=0.5)
+    weights = g.log_dir / "learner_weights.json"
     try:
         g.start()
         _settle(g, ctx)
         g.spin_until(weights.exists, 10.0)
         saved = weights.exists()
         t0 = time.time_ns()
-        os.kill(g.pid("radp_learner"), signal.SIGKILL)
+        os.kill(g.pid("learner"), signal.SIGKILL)
         p = ctx.probe
         g.spin_until(
             lambda: (
@@ -200,7 +200,7 @@ def learner_kill(ctx: Context) -> dict[str, Any]:
         g.spin(ctx.settings.settle)
     finally:
         g.stop()
-    out = _judge(g, "learner_kill", "radp_learner SIGKILLed, restarted", t0, t1)
+    out = _judge(g, "learner_kill", "learner SIGKILLed, restarted", t0, t1)
     detect, _ = _fallback_and_recovery(p, t0, t0)
     back = stats.first_stamp(p.control, stats.first_stamp(p.control, t0, False) or t0, True)
     learner_period = 1.0 / g.opts.learner_hz
@@ -209,8 +209,8 @@ def learner_kill(ctx: Context) -> dict[str, Any]:
         recover_s=stats.seconds_between(t0, back),
         detect_bound_s=3 * learner_period,
         weights_saved_before_kill=saved,
-        weights_loaded="weights loaded from" in g.log("radp_learner"),
-        restarted=any(e["node"] == "radp_learner" and e["action"] == "restarted" for e in g.events),
+        weights_loaded="weights loaded from" in g.log("learner"),
+        restarted=any(e["node"] == "learner" and e["action"] == "restarted" for e in g.events),
     )
     return out
 
@@ -366,7 +366,7 @@ def bad_params(ctx: Context) -> dict[str, Any]:
                             "unchanged": before == after and before is not None})  # fmt: skip
         t1 = time.time_ns()
         g.spin(ctx.settings.settle)
-        alive = {n: g.alive(n) for n in ("plant_sim", "tsmc_controller", "radp_learner")}
+        alive = {n: g.alive(n) for n in ("plant_sim", "tsmc_controller", "learner")}
     finally:
         g.stop()
     out = _judge(g, "bad_params", f"{len(BAD_PARAMS)} bad parameters on every node", t0, t1)

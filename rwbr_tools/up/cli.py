@@ -18,7 +18,7 @@ def register(subparsers: Any) -> None:
     """Add the ``up`` subcommand."""
     p = subparsers.add_parser(
         "up",
-        help="run the ROS 2 graph (plant_sim, tsmc_controller, radp_learner[, recorder])",
+        help="run the ROS 2 graph (plant_sim, tsmc_controller, learner[, recorder])",
         description="Start every node as a separate process, follow the episode with a live "
         "status line, stop everything at the end or on Ctrl-C.",
     )
@@ -81,30 +81,38 @@ def register(subparsers: Any) -> None:
         action="append",
         default=[],
         choices=RESTARTABLE,
-        help="bring this node back when it dies (repeatable); a restarted radp_learner resumes "
+        help="bring this node back when it dies (repeatable); a restarted learner resumes "
         "from the weights it saved last (every --save-period s)",
     )
     p.add_argument(
         "--save-period",
         type=float,
         default=2.0,
-        help="s between two saves of the learner's weights with --restart radp_learner",
+        help="s between two saves of the learner's weights with --restart learner",
     )
+    from rwbr_hw.up_hw import add_arguments
+
+    add_arguments(p)  # --plant hw, --split, --robot, --listen, --key-file, --emulate, ...
     p.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
     """Run ``rwbr up``; exit code 0 if the episode completed without a fall."""
+    from rwbr_hw.up_hw import options_from_args
     from rwbr_tools.up.options import UpOptions
     from rwbr_tools.up.run import run_up
 
     if args.robots != 1:
+        if args.plant != "sim":
+            print("rwbr up: --robots N runs simulated robots (--plant sim) only", file=sys.stderr)
+            return 2
         from rwbr_tools.up.fleet import run_fleet
 
         return run_fleet(args)
 
     try:
         opts = UpOptions(
+            hw=options_from_args(args),
             case=args.case,
             controller=args.controller,
             duration=args.duration,

@@ -1,13 +1,13 @@
 """``rwbr up``: the whole graph as separate processes (what ``ros2 launch`` would do).
 
-Starts ``tsmc_controller`` and ``radp_learner`` (and the recorder with ``record``), waits until
+Starts ``tsmc_controller`` and ``learner`` (and the recorder with ``record``), waits until
 they are discovered, then starts ``plant_sim``; a monitor node in this process follows the
 telemetry, prints a live status line and, at the end, a summary. Every process is stopped
 (SIGINT, then SIGKILL after a timeout) at the end of the episode, on a fall, or on Ctrl-C.
 
 Every node is supervised: when one dies, ``rwbr up`` says which and how (exit code or signal)
 and what follows. The controller goes on with plain TSMC when the learner dies (its last
-correction expires after its horizon); with ``restart=("radp_learner",)`` the learner is
+correction expires after its horizon); with ``restart=("learner",)`` the learner is
 started again and resumes from the weights it saved last. When the controller dies the plant
 drops to zero torque after its ``cmd_timeout``; when plant_sim dies the episode ends.
 
@@ -42,30 +42,46 @@ from rwbr_tools.up.summary import status_line, summarize
 
 #: What follows when a node dies (and is not restarted).
 CONSEQUENCE = {
-    "radp_learner": "tsmc_controller goes on with plain TSMC (the last correction expires "
+    "learner": "tsmc_controller goes on with plain TSMC (the last correction expires "
     "after its horizon)",
     "tsmc_controller": "no more torque commands: plant_sim applies zero torque after its "
     "cmd_timeout",
     "recorder": "the bag ends here (`rwbr bag recover` closes it)",
     "plant_sim": "the episode ends",
+    "rwbr_board": "the episode ends",
+    "hil_bridge": "no more state from the robot: the episode ends",
 }
-STOP_ORDER = ["plant_sim", "tsmc_controller", "radp_learner", "recorder"]  # recorder drains last
+STOP_ORDER = [
+    "rwbr_board",
+    "plant_sim",
+    "hil_bridge",
+    "tsmc_controller",
+    "learner",
+    "recorder",
+]
+PLANTS = ("plant_sim", "rwbr_board", "hil_bridge")  # one of them dead: the episode ends
 
 
-def _launcher(opts: UpOptions, env: dict[str, str], log_dir: Path) -> Any:
+def _launcher(opts: UpOptions, env: dict[str, str], log_dir: Path, hw: Any = None) -> Any:
     params = node_params(opts, log_dir)
+    if hw is not None:  # --plant hw: the bridge instead of plant_sim (rwbr_hw.up_hw)
+        hw.update_params(params)
 
     def start(name: str) -> Proc:
+        if name == "rwbr_board":
+            return start_proc(name, hw.board_argv(), env, log_dir)
         return start_proc(name, node_command(name, opts, params), env, log_dir)
 
     return start
 
 
-def _graph_ready(mon: Monitor, sup: Supervisor) -> bool:
+def _graph_ready(mon: Monitor, sup: Supervisor, hw: Any = None) -> bool:
     for name, p in sup.procs.items():
         if p.popen.poll() is not None:
             raise RuntimeError(f"{name} exited early:\n{p.log.read_text()[-2000:]}")
     n, ns = mon.node, mon.namespace
+    if hw is not None:
+        return hw.ready(n, ns)
     return (
         n.count_publishers(CONTROL_TELEMETRY.in_namespace(ns)) >= 1
         and n.count_subscribers(CONTROL_TELEMETRY.in_namespace(ns)) >= 2
@@ -92,7 +108,12 @@ def run_up(opts: UpOptions, out: TextIO = sys.stderr) -> dict[str, Any]:
     log_dir = opts.log_dir or Path(tempfile.mkdtemp(prefix="rwbr_up_"))
     log_dir.mkdir(parents=True, exist_ok=True)
     env = ros_environment(opts.domain_id, log_dir)
-    sup = Supervisor(_launcher(opts, env, log_dir), restart=opts.restart)
+    hw = None
+    if opts.hw is not None:
+        from rwbr_hw.up_hw import HwPlan
+
+        hw = HwPlan(opts.hw, opts, log_dir)
+    sup = Supervisor(_launcher(opts, env, log_dir, hw), restart=opts.restart)
     domain = opts.domain_id if opts.domain_id is not None else env.get("ROS_DOMAIN_ID")
     mon = Monitor(int(domain) if domain is not None else None, env, opts.namespace)
     summary: dict[str, Any] = {}
@@ -105,12 +126,15 @@ def run_up(opts: UpOptions, out: TextIO = sys.stderr) -> dict[str, Any]:
     old_term = signal.signal(signal.SIGTERM, on_term)
     interrupted = False
     try:
-        sup.start("tsmc_controller")
-        sup.start("radp_learner")
+        for name in hw.first_nodes if hw else ("tsmc_controller", "learner"):
+            sup.start(name)
         if opts.record is not None:
             sup.start("recorder")
-        mon.wait_for(lambda: _graph_ready(mon, sup), opts.start_timeout, "the graph")
-        sup.start("plant_sim")
+        mon.wait_for(lambda: _graph_ready(mon, sup, hw), opts.start_timeout, "the graph")
+        if hw is None:
+            sup.start("plant_sim")
+        elif hw.hw.emulate:
+            sup.start("rwbr_board")
         _write_pids(sup, log_dir)
         cpu0 = {n: (cpu_seconds(p.popen.pid), time.monotonic()) for n, p in sup.procs.items()}
         speed = opts.speed if opts.on_sim_time else 1.0
@@ -139,7 +163,7 @@ def run_up(opts: UpOptions, out: TextIO = sys.stderr) -> dict[str, Any]:
             if mon.sim.get("fell", 0.0) > 0.5:
                 print("\nrwbr up: the robot fell", file=out)
                 break
-            if "plant_sim" in sup.dead:
+            if sup.dead.intersection(PLANTS):
                 break
             if now - start > wall_limit:
                 print("\nrwbr up: wall-time limit reached", file=out)
@@ -165,6 +189,8 @@ def run_up(opts: UpOptions, out: TextIO = sys.stderr) -> dict[str, Any]:
         summary["restarts"] = dict(sup.restarts)
         summary["interrupted"] = interrupted
         summary["log_dir"] = str(log_dir)
+        if hw:
+            summary.update(hw.summary(mon))
     if opts.status:
         out.write("\n")
     if opts.json_path is not None:

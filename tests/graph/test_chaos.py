@@ -103,7 +103,7 @@ def test_bad_parameters_refused_with_reasons_nodes_keep_running(chaos):
     r = chaos[0]["bad_params"]
     assert r["refused"] == r["requested"] == 9
     assert all(x["unchanged"] for x in r["replies"]), r["replies"]
-    assert {x["node"] for x in r["replies"]} == {"plant_sim", "tsmc_controller", "radp_learner"}
+    assert {x["node"] for x in r["replies"]} == {"plant_sim", "tsmc_controller", "learner"}
     assert all(r["alive"].values()) and not r["fell"]
 
 

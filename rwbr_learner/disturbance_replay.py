@@ -9,8 +9,11 @@ held over each control period) the learner reconstructs the sequence
 and evaluates V_c of eq. 11 for any candidate gain-correction policy by integrating eq. 4 driven
 by that recorded d* sequence, with the TSMC of eq. 5 in the loop and the learner's own hold and
 one-period delay. It never uses the plant model or its parameters: only eq. 4's structure (the
-nominal input gain 1 that the feedback transformation is designed to give) and data. Treating d*
-as exogenous ignores its small dependence on the policy (input-gain and gravity mismatch).
+nominal input gain 1 that the feedback transformation is designed to give) and data. Treated as
+exogenous, d* ignores its dependence on the policy (input-gain and gravity mismatch); ``model``
+adds a hypothesis (beta, gamma) per column: d* + beta (u - u_rec) + gamma (sin x1 - sin x1_rec),
+exact for a plant whose d* is beta u + gamma sin(x1) + an exogenous rest (the recorded policy is
+replayed exactly whatever the hypothesis).
 
 Everything is vectorised over candidates: one call evaluates all of them on the same data, which
 makes the comparison of policies nearly free of disturbance noise (common random numbers).
@@ -61,8 +64,20 @@ class ReplayRun:
         r: float,
         fall_angle: float,
         floor: tuple[float, float, float, float] | None = None,
+        model: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None = None,
     ) -> None:
         c = theta.shape[0]
+        #: model hypotheses (beta, gamma per column; u and sin x1 recorded per step): the replay
+        #: adds beta (u - u_rec) + gamma (sin x1 - sin x1_rec) to the recorded d*
+        self.model = None
+        if model is not None:
+            beta, gamma, u_rec, s_rec = model
+            self.model = (
+                np.asarray(beta, float),
+                np.asarray(gamma, float),
+                list(u_rec),
+                list(s_rec),
+            )
         #: the learner's safety floor (x1_lo, x1_hi, kappa_lo, kappa_hi), replayed as applied
         self.floor = floor
         self.theta = theta
@@ -99,7 +114,9 @@ class ReplayRun:
         q1w, q2w = self.q_diag
         x1, x2, env, kap, cost, peak = self.x1, self.x2, self.env, self.kap, self.cost, self.peak
         pending = self.pending
-        abs_, maximum, copysign, sqrt = np.abs, np.maximum, np.copysign, np.sqrt
+        abs_, maximum, copysign, sqrt, sin = np.abs, np.maximum, np.copysign, np.sqrt, np.sin
+        model = self.model
+        d = self.d
         end = min(len(self.d), self.k + steps)
         for k in range(self.k, end):
             if pending is not None:
@@ -117,7 +134,11 @@ class ReplayRun:
                     f0, f1, k0, k1 = self.floor
                     w = np.clip((ax1 - f0) / (f1 - f0), 0.0, 1.0)
                     pending = maximum(pending, k0 + (k1 - k0) * w)
-            x2n = x2 + dt * (u + self.d[k])
+            if model is None:
+                x2n = x2 + dt * (u + d[k])
+            else:
+                beta, gamma, u_rec, s_rec = model
+                x2n = x2 + dt * (u + d[k] + beta * (u - u_rec[k]) + gamma * (sin(x1) - s_rec[k]))
             cost = cost + (q1w * x1 * x1 + q2w * x2 * x2 + r * u * u) * dt
             x1 = x1 + 0.5 * dt * (x2 + x2n)
             x2 = x2n

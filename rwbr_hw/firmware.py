@@ -1,0 +1,312 @@
+"""The board's C library (firmware/) built with gcc and loaded with ctypes (for ``rwbr board``
+and the tests). ``build()`` compiles ``librwbr_board.so`` once per source hash into a cache
+folder; :class:`BoardLib` wraps its functions; :class:`CBoard` is one board instance with its
+four port functions given as Python callables.
+"""
+
+from __future__ import annotations
+
+import ctypes as ct
+import hashlib
+import math
+import os
+import shutil
+import subprocess
+import tempfile
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+
+from rwbr_common.model import NOMINAL_PARAMS
+from rwbr_control.tsmc import KappaBounds, TsmcGains
+
+
+def _firmware_dir() -> Path:
+    """firmware/ of the source tree, or share/rwbr/firmware of a colcon install."""
+    here = Path(__file__).resolve().parents[1] / "firmware"
+    if here.is_dir():
+        return here
+    try:
+        from ament_index_python.packages import get_package_share_directory
+
+        return Path(get_package_share_directory("rwbr")) / "firmware"
+    except (ImportError, LookupError, ValueError):
+        return here
+
+
+FIRMWARE = _firmware_dir()
+SOURCES = ("rwbr_board.c", "rwbr_tsmc.c")
+CFLAGS = ("-std=c99", "-O2", "-Wall", "-Wextra", "-Werror", "-ffp-contract=off", "-fPIC")
+COUNTERS = (
+    "rx_frames",
+    "rx_bad_crc",
+    "rx_bad_signature",
+    "rx_malformed",
+    "rx_wrong_system",
+    "cmd_accepted",
+    "cmd_rejected",
+    "kappa_accepted",
+    "kappa_rejected",
+    "watchdog_trips",
+    "frames_sent",
+    "tx_overflow",
+    "control_steps",
+    "kappa_valid_steps",
+    "heartbeats_rx",
+)
+VALUES = ("tau", "running", "watchdog", "V_c", "V_c_effort", "kappa_valid")
+
+
+def _source_hash() -> str:
+    h = hashlib.sha256()
+    for p in sorted(FIRMWARE.rglob("*")):
+        if p.is_file() and p.suffix in (".c", ".h"):
+            h.update(str(p.relative_to(FIRMWARE)).encode())
+            h.update(p.read_bytes())
+    h.update(" ".join(CFLAGS).encode())
+    return h.hexdigest()[:16]
+
+
+def cache_dir() -> Path:
+    base = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
+    return Path(base) / "rwbr" / "firmware"
+
+
+def build(out: Path | None = None) -> Path:
+    """Compile firmware/ into a shared library (cached by source hash); returns its path."""
+    if shutil.which("gcc") is None:
+        raise FileNotFoundError("gcc is needed to build the board's C library (firmware/)")
+    lib = out or cache_dir() / f"librwbr_board-{_source_hash()}.so"
+    if lib.exists() and out is None:
+        return lib
+    lib.parent.mkdir(parents=True, exist_ok=True)
+    with tempfile.NamedTemporaryFile(dir=lib.parent, suffix=".so", delete=False) as tmp:
+        tmp_path = Path(tmp.name)
+    cmd = ["gcc", *CFLAGS, "-shared", f"-I{FIRMWARE}", "-o", str(tmp_path)]
+    cmd += [str(FIRMWARE / s) for s in SOURCES] + ["-lm"]
+    res = subprocess.run(cmd, capture_output=True, text=True)
+    if res.returncode != 0:
+        tmp_path.unlink(missing_ok=True)
+        raise RuntimeError(f"gcc failed:\n{res.stderr}")
+    os.replace(tmp_path, lib)  # atomic: parallel builders never load a half-written file
+    return lib
+
+
+class TsmcConfig(ct.Structure):
+    _fields_ = [
+        ("alpha0", ct.c_double),
+        ("beta0", ct.c_double),
+        ("alpha1", ct.c_double),
+        ("beta1", ct.c_double),
+        ("q0", ct.c_int32),
+        ("p0", ct.c_int32),
+        ("q1", ct.c_int32),
+        ("p1", ct.c_int32),
+        ("x1_floor", ct.c_double),
+        ("M", ct.c_double),
+        ("g", ct.c_double),
+        ("J", ct.c_double),
+        ("I2", ct.c_double),
+        ("k_min", ct.c_double * 2),
+        ("k_max", ct.c_double * 2),
+    ]
+
+
+class TsmcOut(ct.Structure):
+    _fields_ = [
+        (n, ct.c_double)
+        for n in ("x1", "x2", "s", "zeta1", "zeta2", "u_eq", "u_tsmc", "u_adp", "u", "tau")
+    ] + [("kappa", ct.c_double * 2)]
+
+
+class Kappa(ct.Structure):
+    _fields_ = [
+        ("have", ct.c_int32),
+        ("stamp_us", ct.c_uint64),
+        ("k", ct.c_double * 2),
+        ("horizon_s", ct.c_double),
+    ]
+
+
+class BoardConfig(ct.Structure):
+    _fields_ = [
+        ("split", ct.c_int32),
+        ("use_learner", ct.c_int32),
+        ("signed_link", ct.c_int32),
+        ("boot_id", ct.c_uint32),
+        ("key", ct.c_uint8 * 32),
+        ("link_id", ct.c_uint8),
+        ("system_id", ct.c_uint8),
+        ("component_id", ct.c_uint8),
+        ("peer_system_id", ct.c_uint8),
+        ("peer_component_id", ct.c_uint8),
+        ("sign_ts_boot", ct.c_uint64),
+        ("cmd_timeout_s", ct.c_double),
+        ("control_hz", ct.c_double),
+        ("heartbeat_s", ct.c_double),
+        ("max_abs_tau", ct.c_double),
+        ("q_diag", ct.c_double * 2),
+        ("r", ct.c_double),
+        ("tsmc", TsmcConfig),
+    ]
+
+
+IMU_FN = ct.CFUNCTYPE(ct.c_int, ct.c_void_p, ct.POINTER(ct.c_double), ct.POINTER(ct.c_double))
+TORQUE_FN = ct.CFUNCTYPE(None, ct.c_void_p, ct.c_double)
+CLOCK_FN = ct.CFUNCTYPE(ct.c_uint64, ct.c_void_p)
+
+
+class Port(ct.Structure):
+    _fields_ = [
+        ("read_imu", IMU_FN),
+        ("read_encoder", IMU_FN),
+        ("set_torque", TORQUE_FN),
+        ("clock_us", CLOCK_FN),
+        ("ctx", ct.c_void_p),
+    ]
+
+
+def tsmc_config(
+    gains: TsmcGains | None = None, bounds: KappaBounds | None = None, nominal=NOMINAL_PARAMS
+) -> TsmcConfig:
+    """The C TSMC configuration of the Python core's dataclasses (defaults: eq. 25)."""
+    g = gains or TsmcGains()
+    b = bounds or KappaBounds()
+    return TsmcConfig(
+        g.alpha0,
+        g.beta0,
+        g.alpha1,
+        g.beta1,
+        g.q0,
+        g.p0,
+        g.q1,
+        g.p1,
+        g.x1_floor,
+        nominal.M,
+        nominal.g,
+        nominal.J,
+        nominal.I2,
+        (ct.c_double * 2)(*b.k_min),
+        (ct.c_double * 2)(*b.k_max),
+    )
+
+
+class BoardLib:
+    """The loaded library with typed functions."""
+
+    def __init__(self, path: Path | None = None) -> None:
+        self.path = path or build()
+        lib = self.lib = ct.CDLL(str(self.path))
+        lib.rwbr_board_size.restype = ct.c_size_t
+        lib.rwbr_board_init.argtypes = [ct.c_void_p, ct.POINTER(BoardConfig), ct.POINTER(Port)]
+        lib.rwbr_board_init.restype = ct.c_int
+        lib.rwbr_board_step.argtypes = [ct.c_void_p]
+        lib.rwbr_board_receive.argtypes = [ct.c_void_p, ct.c_char_p, ct.c_size_t]
+        lib.rwbr_board_receive.restype = ct.c_int
+        lib.rwbr_board_next_frame.argtypes = [ct.c_void_p, ct.c_void_p, ct.c_size_t]
+        lib.rwbr_board_next_frame.restype = ct.c_size_t
+        lib.rwbr_board_counter.argtypes = [ct.c_void_p, ct.c_int]
+        lib.rwbr_board_counter.restype = ct.c_uint32
+        lib.rwbr_board_value.argtypes = [ct.c_void_p, ct.c_int]
+        lib.rwbr_board_value.restype = ct.c_double
+        lib.rwbr_tsmc_compute.argtypes = [
+            ct.POINTER(TsmcConfig),
+            ct.c_double,
+            ct.c_double,
+            ct.c_double * 2,
+            ct.POINTER(TsmcOut),
+        ]
+        lib.rwbr_tsmc_compute.restype = ct.c_int
+        lib.rwbr_kappa_at.argtypes = [
+            ct.POINTER(Kappa),
+            ct.POINTER(TsmcConfig),
+            ct.c_int,
+            ct.c_uint64,
+            ct.c_double * 2,
+        ]
+        lib.rwbr_kappa_at.restype = ct.c_int
+
+    def tsmc(
+        self, cfg: TsmcConfig, phi: float, phi_dot: float, kappa: tuple[float, float]
+    ) -> tuple[TsmcOut, bool]:
+        out = TsmcOut()
+        clamped = self.lib.rwbr_tsmc_compute(
+            ct.byref(cfg), phi, phi_dot, (ct.c_double * 2)(*kappa), ct.byref(out)
+        )
+        return out, bool(clamped)
+
+    def kappa_at(
+        self, k: Kappa, cfg: TsmcConfig, use_learner: bool, now_us: int
+    ) -> tuple[tuple[float, float], bool]:
+        arr = (ct.c_double * 2)()
+        valid = self.lib.rwbr_kappa_at(ct.byref(k), ct.byref(cfg), int(use_learner), now_us, arr)
+        return (arr[0], arr[1]), bool(valid)
+
+
+@dataclass
+class BoardIO:
+    """The four port functions of a board, as Python callables."""
+
+    read_imu: Callable[[], tuple[float, float] | None]
+    read_encoder: Callable[[], tuple[float, float] | None]
+    set_torque: Callable[[float], None]
+    clock_us: Callable[[], int]
+
+
+class CBoard:
+    """One rwbr_board_t of the C library driven from Python."""
+
+    def __init__(self, lib: BoardLib, cfg: BoardConfig, io: BoardIO) -> None:
+        self.lib = lib
+        self.io = io
+        self.mem = ct.create_string_buffer(lib.lib.rwbr_board_size())
+        self.buf = ct.create_string_buffer(512)
+
+        def imu(_ctx, a, b):
+            v = io.read_imu()
+            if v is None:
+                return 1
+            a[0], b[0] = v
+            return 0
+
+        def enc(_ctx, a, b):
+            v = io.read_encoder()
+            if v is None:
+                return 1
+            a[0], b[0] = v
+            return 0
+
+        # keep the callbacks alive as long as the board
+        self._cbs = (
+            IMU_FN(imu),
+            IMU_FN(enc),
+            TORQUE_FN(lambda _c, t: io.set_torque(t)),
+            CLOCK_FN(lambda _c: io.clock_us()),
+        )
+        self.port = Port(*self._cbs, None)
+        if lib.lib.rwbr_board_init(self.mem, ct.byref(cfg), ct.byref(self.port)) != 0:
+            raise ValueError("rwbr_board_init refused the configuration")
+
+    def step(self) -> list[bytes]:
+        """One sensor-loop step; the frames it queued."""
+        self.lib.lib.rwbr_board_step(self.mem)
+        return self.frames()
+
+    def frames(self) -> list[bytes]:
+        out = []
+        while True:
+            n = self.lib.lib.rwbr_board_next_frame(self.mem, self.buf, len(self.buf))
+            if n == 0:
+                return out
+            out.append(self.buf.raw[:n])
+
+    def receive(self, data: bytes) -> int:
+        return self.lib.lib.rwbr_board_receive(self.mem, data, len(data))
+
+    def counters(self) -> dict[str, int]:
+        f = self.lib.lib.rwbr_board_counter
+        return {n: int(f(self.mem, i)) for i, n in enumerate(COUNTERS)}
+
+    def value(self, name: str) -> float:
+        v = self.lib.lib.rwbr_board_value(self.mem, VALUES.index(name))
+        return float(v) if math.isfinite(v) else math.nan
