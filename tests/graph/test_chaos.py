@@ -49,7 +49,10 @@ def test_every_scenario_ran_and_printed_its_line(chaos):
         assert f"{name}: " in res.stdout
         assert r["fell"] == r["expected_fall"], r  # no fall except where it is the outcome
         assert r["stale_applied"] == 0, r
-        if name not in ("loss_10", "loss_30", "recorder_kill"):  # the probe lost none
+        # every applied correction was found among those the probe received, except on a lossy
+        # link and after the learner's restart (the probe may match the new learner's writer
+        # later than the controller does); those are judged by the age the controller reports
+        if name not in ("loss_10", "loss_30", "recorder_kill", "learner_kill"):
             assert r["corrections_unmatched"] == 0, r
     assert [n for n, r in by_name.items() if r["expected_fall"]] == ["controller_kill"]
     assert res.returncode == 0, res.stdout + res.stderr
