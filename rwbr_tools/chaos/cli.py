@@ -102,13 +102,14 @@ def run(args: argparse.Namespace) -> int:
         raise KeyboardInterrupt
 
     old = signal.signal(signal.SIGTERM, on_term)
+    old_int = signal.signal(signal.SIGINT, signal.default_int_handler)  # even if inherited ignored
     try:
         with hosts:
             proc = subprocess.Popen(argv, env=hosts.env("robot"))
             try:
                 return proc.wait()
             except KeyboardInterrupt:
-                proc.send_signal(signal.SIGINT)
+                proc.send_signal(signal.SIGTERM)  # the inner run stops its graph, writes the JSON
                 try:
                     proc.wait(60)
                 except (subprocess.TimeoutExpired, KeyboardInterrupt):
@@ -119,6 +120,7 @@ def run(args: argparse.Namespace) -> int:
         return 2
     finally:
         signal.signal(signal.SIGTERM, old)
+        signal.signal(signal.SIGINT, old_int)
         if proc is not None and proc.poll() is None:
             proc.kill()
 
@@ -144,6 +146,11 @@ def run_inner(args: argparse.Namespace) -> int:
     from rwbr_tools.chaos.scenarios import SCENARIOS, ChaosSettings, Context
     from rwbr_tools.up.processes import ros_environment
 
+    def on_signal(signum: int, frame: Any) -> None:
+        raise KeyboardInterrupt
+
+    signal.signal(signal.SIGTERM, on_signal)
+    signal.signal(signal.SIGINT, on_signal)
     hosts = TwoHosts.for_pid(args.inner_hosts_pid)  # not ours to remove: up stays False
     log_root = args.keep_logs or Path(tempfile.mkdtemp(prefix="rwbr_chaos_"))
     log_root.mkdir(parents=True, exist_ok=True)
