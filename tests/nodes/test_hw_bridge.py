@@ -146,9 +146,19 @@ def test_datagrams_over_udp_published_or_refused(context, tmp_path):
                 ("127.0.0.1", listen),
             )
             ex.spin_once(timeout_sec=0.005)
+
+        def all_taken_in() -> bool:  # every datagram sent has reached the bridge's checks
+            c = node.counts
+            return (
+                len(got) >= 37
+                and c["rx_rejected_bad_signature"] >= 40
+                and c["rx_rejected_source"] >= 40
+            )
+
         end = time.monotonic() + 5
-        while len(got) < 37 and time.monotonic() < end:
+        while not all_taken_in() and time.monotonic() < end:
             ex.spin_once(timeout_sec=0.05)
+        ex.spin_once(timeout_sec=0.05)  # anything beyond would show in the counts below
         assert 37 <= len(got) <= 38 and set(got) == {0.5}  # 3 (or 2) confirm the session
         assert node.counts["rx_rejected_bad_signature"] == 40
         assert node.counts["rx_rejected_source"] == 40
