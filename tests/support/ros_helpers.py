@@ -1,7 +1,8 @@
 """Helpers for tests that run real ROS 2 processes over DDS (generic, reusable by any node test).
 
-- :func:`ros_env` makes an environment with its own ``ROS_DOMAIN_ID`` (100..199, derived from the
-  pid and a counter), ``ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST`` and ``ROS_LOG_DIR`` in a tmp dir.
+- :func:`ros_env` makes an environment with its own ``ROS_DOMAIN_ID`` (100..231, locked against
+  other test processes), ``ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST`` and ``ROS_LOG_DIR`` in a
+  tmp dir.
 - :func:`start_module` / :func:`start_script` start Python as a subprocess with that environment,
   output to log files; :meth:`RosProcess.stop` sends SIGINT, then SIGKILL after a timeout.
 - :class:`GraphProbe` is an in-process rclpy context on the same domain, to wait for discovery
@@ -25,14 +26,40 @@ from pathlib import Path
 from typing import Any
 
 REPO_ROOT = Path(__file__).resolve().parents[2]
-DOMAIN_FIRST, DOMAIN_COUNT = 100, 100
+DOMAIN_FIRST, DOMAIN_COUNT = 100, 132  # 100..231 (Fast DDS's port mapping ends at 232)
 DISCOVERY_TIMEOUT_S = 10.0
 _counter = itertools.count()
 
 
+_held_locks: list[tuple[int, Any]] = []
+
+
 def pick_domain_id() -> int:
-    """A ROS domain id in 100..199, different for each call of this process."""
-    return DOMAIN_FIRST + (os.getpid() * 7 + next(_counter) * 13) % DOMAIN_COUNT
+    """A ROS domain id in 100..231 that no other test process on this machine holds.
+
+    Each id is claimed with an exclusive lock on ``<tmp>/rwbr_ros_domain_<id>.lock``, kept for
+    the life of this process, so two test runs side by side (another checkout, a CI run) never
+    share a domain; different for each call of this process.
+    """
+    import fcntl
+    import tempfile
+
+    start = (os.getpid() * 7 + next(_counter) * 13) % DOMAIN_COUNT
+    for k in range(DOMAIN_COUNT):
+        domain = DOMAIN_FIRST + (start + k) % DOMAIN_COUNT
+        path = Path(tempfile.gettempdir()) / f"rwbr_ros_domain_{domain}.lock"
+        fh = open(path, "a")  # noqa: SIM115 (held open: the lock lives as long as the process)
+        try:
+            fcntl.flock(fh, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except OSError:
+            fh.close()
+            continue
+        _held_locks.append((domain, fh))
+        return domain
+    # all held (by us and others): reuse the one this process claimed longest ago
+    domain, fh = _held_locks.pop(0)
+    _held_locks.append((domain, fh))
+    return domain
 
 
 def ros_env(
