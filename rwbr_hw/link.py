@@ -2,8 +2,8 @@
 
 :class:`LinkTx` packs messages into signed (or, explicitly, unsigned) MAVLink 2 frames with the
 generated pymavlink dialect; the bytes are identical to the board's C library for the same
-content (tests/test_hw_firmware.py). :class:`LinkRx` checks one datagram and returns the decoded
-frame or raises :class:`LinkError` with a counter key:
+content (tests/core/test_hw_firmware.py). :class:`LinkRx` checks one datagram and returns the
+decoded frame or raises :class:`LinkError` with a counter key:
 
 - ``malformed``: not exactly one MAVLink 2 frame (length, start byte, flags, unknown message);
 - ``bad_crc``: checksum (with the dialect's CRC_EXTRA) wrong (checked first: a corrupted frame);
