@@ -12,6 +12,8 @@ import argparse
 import sys
 from pathlib import Path
 
+from msg_defs import DEFAULT_NAMESPACE
+
 
 def _info(args: argparse.Namespace) -> int:
     from rwbr_bag.info import bag_info, format_info
@@ -63,7 +65,7 @@ def _replay(args: argparse.Namespace) -> int:
 def _plot(args: argparse.Namespace) -> int:
     from rwbr_bag.plot import plot_bags
 
-    written = plot_bags(args.bags, args.out)
+    written = plot_bags(args.bags, args.out, args.namespace)
     for p in written:
         print(p)
     if not written:
@@ -140,6 +142,12 @@ def register(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[ty
         "corrections with the recorded /rwbr/learner/kappa",
     )
     replay.add_argument("--mode", default=None, help="offline learner: controller mode")
+    replay.add_argument(
+        "--namespace",
+        default=DEFAULT_NAMESPACE,
+        metavar="NS",
+        help="offline learner: the graph whose telemetry to replay (default rwbr)",
+    )
     replay.add_argument("--learner-hz", type=float, default=None, help="offline learner rate")
     replay.add_argument(
         "--learner-params", type=Path, default=None, help="offline learner: learner YAML"
@@ -152,4 +160,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[ty
     plot = subparsers.add_parser("plot", help="Fig. 5-8 style PNGs from one or several bags")
     plot.add_argument("bags", type=Path, nargs="+", help="bag directories (several: compare)")
     plot.add_argument("--out", type=Path, required=True, help="output directory")
+    plot.add_argument(
+        "--namespace",
+        default=DEFAULT_NAMESPACE,
+        metavar="NS",
+        help="the graph to plot in a bag of several (rwbr up --robots: rwbr1, ...)",
+    )
     plot.set_defaults(func=_plot)

@@ -15,7 +15,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from msg_defs import CONTROL_TELEMETRY, GAIN_CORRECTION
+from msg_defs import CONTROL_TELEMETRY, DEFAULT_NAMESPACE, GAIN_CORRECTION
 from rwbr_bag.reader import Decoder, iter_messages
 from rwbr_learner.base import ControlSample
 from rwbr_learner.factory import learner_from_settings
@@ -90,8 +90,14 @@ def run_offline(
     params_file: Path | None = None,
     overrides: dict[str, Any] | None = None,
     tolerance: float = 1e-6,
+    namespace: str = DEFAULT_NAMESPACE,
 ) -> OfflineResult:
-    """Replay the bag's telemetry through a fresh learner core; compare with recorded kappa."""
+    """Replay the telemetry of graph ``namespace`` in the bag through a fresh learner core;
+    compare with the recorded kappa."""
+    telemetry, corrections = (
+        CONTROL_TELEMETRY.in_namespace(namespace),
+        GAIN_CORRECTION.in_namespace(namespace),
+    )
 
     cfg = learner_config(params_file, overrides or {})
     learner = learner_from_settings(cfg)
@@ -99,10 +105,10 @@ def run_offline(
     bounds = cfg["bounds"]
     dec = Decoder(bag)
     res = OfflineResult(tolerance=tolerance)
-    for m in iter_messages(bag, [CONTROL_TELEMETRY.name, GAIN_CORRECTION.name]):
+    for m in iter_messages(bag, [telemetry, corrections]):
         msg = dec.decode(m)
         stamp = int(msg.header.stamp.sec) * 1_000_000_000 + int(msg.header.stamp.nanosec)
-        if m.topic == GAIN_CORRECTION.name:
+        if m.topic == corrections:
             res.recorded.append(KappaRecord(stamp, float(msg.vector.x), float(msg.vector.y)))
             continue
         v = {str(n): float(x) for n, x in zip(msg.name, msg.position, strict=False)}
@@ -138,14 +144,16 @@ def main_offline(args: argparse.Namespace) -> int:
         overrides["mode"] = args.mode
     if getattr(args, "learner_hz", None):
         overrides["learner_hz"] = args.learner_hz
+    namespace = getattr(args, "namespace", None) or DEFAULT_NAMESPACE
     res = run_offline(
         args.bag,
         getattr(args, "learner_params", None),
         overrides,
         getattr(args, "tolerance", 1e-6),
+        namespace,
     )
     print(res.summary())
     if not res.recorded:
-        print(f"no {GAIN_CORRECTION.name} in the bag: nothing to compare")
+        print(f"no {GAIN_CORRECTION.in_namespace(namespace)} in the bag: nothing to compare")
         return 2
     return 0 if res.reproduced else 1

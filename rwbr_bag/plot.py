@@ -12,7 +12,7 @@ import math
 from dataclasses import dataclass
 from pathlib import Path
 
-from msg_defs import CONTROL_TELEMETRY, LEARNER_TELEMETRY
+from msg_defs import CONTROL_TELEMETRY, DEFAULT_NAMESPACE, LEARNER_TELEMETRY
 from rwbr_bag.reader import NamedSeries, read_named_series
 
 
@@ -33,13 +33,15 @@ def _time(series: NamedSeries) -> list[float]:
     return [s - t0 for s in series.stamp_s]
 
 
-def load(bag: str | Path, label: str | None = None) -> BagSeries:
-    """Read the control and learner telemetry of ``bag``."""
+def load(
+    bag: str | Path, label: str | None = None, namespace: str = DEFAULT_NAMESPACE
+) -> BagSeries:
+    """Read the control and learner telemetry of graph ``namespace`` in ``bag``."""
     bag = Path(bag)
     return BagSeries(
         label or bag.name,
-        read_named_series(bag, CONTROL_TELEMETRY.name),
-        read_named_series(bag, LEARNER_TELEMETRY.name),
+        read_named_series(bag, CONTROL_TELEMETRY.in_namespace(namespace)),
+        read_named_series(bag, LEARNER_TELEMETRY.in_namespace(namespace)),
     )
 
 
@@ -87,11 +89,14 @@ FIGURES: tuple[tuple[str, str, list[tuple[str, str]], str], ...] = (
 )
 
 
-def plot_bags(bags: list[str | Path], out_dir: str | Path) -> list[Path]:
-    """Write the figures for ``bags`` into ``out_dir``; returns the files written."""
+def plot_bags(
+    bags: list[str | Path], out_dir: str | Path, namespace: str = DEFAULT_NAMESPACE
+) -> list[Path]:
+    """Write the figures of graph ``namespace`` in ``bags`` into ``out_dir``; returns the files
+    written."""
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
-    series = [load(b) for b in bags]
+    series = [load(b, namespace=namespace) for b in bags]
     written: list[Path] = []
     for s in series:
         target = out_dir if len(series) == 1 else out_dir / s.label
