@@ -65,7 +65,11 @@ class ReplayRun:
         fall_angle: float,
         floor: tuple[float, float, float, float] | None = None,
         model: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None = None,
+        hold: tuple[float, np.ndarray] | None = None,
     ) -> None:
+        #: the gravity drift within a held period (coefficient, recorded cos(x1) x2 per step):
+        #: the replay adds coefficient (cos(x1) x2 - recorded) to the recorded d*
+        self.hold = None if hold is None else (float(hold[0]), list(hold[1]))
         c = theta.shape[0]
         #: model hypotheses (beta, gamma per column; u and sin x1 recorded per step): the replay
         #: adds beta (u - u_rec) + gamma (sin x1 - sin x1_rec) to the recorded d*
@@ -115,7 +119,7 @@ class ReplayRun:
         x1, x2, env, kap, cost, peak = self.x1, self.x2, self.env, self.kap, self.cost, self.peak
         pending = self.pending
         abs_, maximum, copysign, sqrt, sin = np.abs, np.maximum, np.copysign, np.sqrt, np.sin
-        model = self.model
+        model, hold, cos = self.model, self.hold, np.cos
         d = self.d
         end = min(len(self.d), self.k + steps)
         for k in range(self.k, end):
@@ -139,6 +143,8 @@ class ReplayRun:
             else:
                 beta, gamma, u_rec, s_rec = model
                 x2n = x2 + dt * (u + d[k] + beta * (u - u_rec[k]) + gamma * (sin(x1) - s_rec[k]))
+            if hold is not None:
+                x2n = x2n + dt * hold[0] * (cos(x1) * x2 - hold[1][k])
             cost = cost + (q1w * x1 * x1 + q2w * x2 * x2 + r * u * u) * dt
             x1 = x1 + 0.5 * dt * (x2 + x2n)
             x2 = x2n

@@ -34,7 +34,9 @@ def make_learner(
     if mode == "tsmc":
         return NullLearner()
     if mode == "rs-tsmc" and cfg.update == "adp":
-        return RsTsmcLearner(cfg, gains=gains, bounds=bounds, q_diag=q_diag, r=r, dt=learner_dt)
+        return RsTsmcLearner(
+            cfg, gains=gains, bounds=bounds, q_diag=q_diag, r=r, dt=learner_dt, nominal=nominal
+        )
     if mode in ("rs-tsmc", "r-tsmc"):
         # R-TSMC [27]: robust ADP by off-policy least squares, cost on u_adp only, no
         # constraint in its optimisation (what reaches the robot is still inside K).

@@ -36,6 +36,7 @@ from collections import deque
 
 import numpy as np
 
+from rwbr_common.model import NOMINAL_PARAMS, RwbrParams
 from rwbr_control.tsmc import KappaBounds, TsmcGains
 from rwbr_learner.base import ControlSample, LearnerBase, LearnerOutput
 from rwbr_learner.basis_functions import critic_basis
@@ -118,8 +119,12 @@ class RsTsmcLearner(LearnerBase):
         q_diag: tuple[float, float] = (1.0, 1.0),
         r: float = 1.0,
         dt: float = 0.04,
+        nominal: RwbrParams = NOMINAL_PARAMS,
     ) -> None:
         self.grid = candidate_grid(bounds)
+        #: M_N g / (J_N - I2_N) (1/s^2): the gravity that eq. 4 cancels at each sample and that
+        #: drifts within the period while the torque is held (see :meth:`_hold_term`)
+        self.hold_gain = nominal.M * nominal.g / (nominal.J - nominal.I2) if cfg.hold_model else 0.0
         super().__init__(cfg, gains=gains, bounds=bounds, q_diag=q_diag, r=r, dt=dt)
 
     # --- Learner protocol -----------------------------------------------------------------
@@ -290,12 +295,20 @@ class RsTsmcLearner(LearnerBase):
         # candidate is replayed under d* + beta (u - u_rec) for beta in {-spread, 0, +spread}.
         spread = self.cfg.gain_spread
         betas = (0.0, -spread, spread) if spread > 0.0 else (0.0,)
+        g_use = self.gamma
+        oracle = getattr(self, "_oracle", None)  # DEV ONLY
+        if oracle is not None:
+            if oracle[0] is not None:
+                betas = (oracle[0],)
+            if oracle[1] is not None:
+                g_use = oracle[1]
         self._n_hyp = len(betas)
         n_c = len(cand)
         cand = np.vstack([cand] * len(betas))
         beta = np.repeat(np.array(betas), n_c)
-        gamma = np.full(len(cand), self.gamma)
-        model = (beta, gamma, u_rec, s_rec) if (self.gamma > 0.0 or spread > 0.0) else None
+        gamma = np.full(len(cand), g_use)
+        model = (beta, gamma, u_rec, s_rec)
+        hold = self._hold_term(x1, x2, dt_c, n_tail, m)
         # The evaluation is spread over ``eval_chunks`` learner ticks (same data snapshot), so
         # that no single tick of the 25 Hz loop carries the whole replay.
         self._job = ReplayRun(
@@ -313,10 +326,29 @@ class RsTsmcLearner(LearnerBase):
             self.cfg.fall_angle,
             self._floor_spec(),
             model,
+            hold,
         )
         self._job_steps = math.ceil(len(d_star) / self.cfg.eval_chunks)
         self._job_data = (t, x1, x2, u)
         self._advance_job()
+
+    def _hold_term(
+        self, x1: np.ndarray, x2: np.ndarray, dt_c: float, n_tail: int, m: int
+    ) -> tuple[float, np.ndarray] | None:
+        """The replay's model of the gravity drift within a control period (a departure from
+        eq. 4, which holds in continuous time only). The controller inverts eq. 4 with the
+        gravity M_N g sin(x1_k) of the sample instant and the torque is then held for dt, while
+        the gravity goes on changing: x2 gains about (M_N g / (J_N - I2_N)) cos(x1) x2 dt / 2 per
+        second more than eq. 4 says. That part of the reconstructed d* follows the state, so a
+        replay that treats it as exogenous mis-rates every policy whose roll rate differs from
+        the recorded one (on the paper plant it rated the lowest gains 10 % too cheap). Returned
+        as (coefficient, recorded cos(x1) x2 per step, tail included) for
+        :class:`~rwbr_learner.disturbance_replay.ReplayRun`; None when ``hold_model`` is off."""
+        if self.hold_gain == 0.0:
+            return None
+        rec = np.cos(x1) * x2
+        tail = np.full(n_tail, float(np.mean(rec[-m - 1 : -1])))
+        return (self.hold_gain * dt_c / 2.0, np.concatenate((rec[:-1], tail)))
 
     def _advance_job(self) -> None:
         job = self._job
