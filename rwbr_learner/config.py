@@ -39,6 +39,8 @@ class LearnerConfig:
     gravity_max: float = 15.0  # adp: 1/s^2, the largest gravity mismatch the fit may return
     gain_spread: float = 0.15  # adp: input-gain hypotheses b - 1 in {-x, 0, +x} (0: off)
     gain_worst: bool = False  # adp: combine the hypotheses' regrets by max (else by mean)
+    gravity_spread: float = 8.0  # adp: 1/s^2, the stabilising gravity mismatch hypothesis
+    # replayed while no destabilising one has been fitted (0: off)
     hold_model: bool = True  # adp: replay the gravity drift within a held-torque period
     lean_guard_tau: float = 1.0  # adp: s, running mean of x1 for the lean guard (0: off)
     lean_guard: tuple[float, float] = (0.12, 0.25)  # adp: rad, |mean x1| over which the
@@ -90,6 +92,7 @@ class LearnerConfig:
             "gravity_fit",
             "gravity_shrink",
             "gain_spread",
+            "gravity_spread",
             "lean_guard_tau",
         ):
             v = getattr(self, name)

@@ -291,22 +291,12 @@ class RsTsmcLearner(LearnerBase):
                 c.gravity_max,
             )
             self.gamma = max(self.gamma, g)  # a plant parameter: once seen, kept
-        # Input-gain hypotheses (eq. 4's input gain is 1 only for the nominal plant): each
-        # candidate is replayed under d* + beta (u - u_rec) for beta in {-spread, 0, +spread}.
-        spread = self.cfg.gain_spread
-        betas = (0.0, -spread, spread) if spread > 0.0 else (0.0,)
-        g_use = self.gamma
-        oracle = getattr(self, "_oracle", None)  # DEV ONLY
-        if oracle is not None:
-            if oracle[0] is not None:
-                betas = (oracle[0],)
-            if oracle[1] is not None:
-                g_use = oracle[1]
-        self._n_hyp = len(betas)
+        hyps = self._hypotheses()
+        self._n_hyp = len(hyps)
         n_c = len(cand)
-        cand = np.vstack([cand] * len(betas))
-        beta = np.repeat(np.array(betas), n_c)
-        gamma = np.full(len(cand), g_use)
+        cand = np.vstack([cand] * len(hyps))
+        beta = np.repeat(hyps[:, 0], n_c)
+        gamma = np.repeat(hyps[:, 1], n_c)
         model = (beta, gamma, u_rec, s_rec)
         hold = self._hold_term(x1, x2, dt_c, n_tail, m)
         # The evaluation is spread over ``eval_chunks`` learner ticks (same data snapshot), so
@@ -331,6 +321,25 @@ class RsTsmcLearner(LearnerBase):
         self._job_steps = math.ceil(len(d_star) / self.cfg.eval_chunks)
         self._job_data = (t, x1, x2, u)
         self._advance_job()
+
+    def _hypotheses(self) -> np.ndarray:
+        """The models (beta, gamma) every candidate is replayed under (rows), whose relative
+        regrets are combined into its score.
+
+        Input gain: eq. 4's input gain is 1 only for the nominal plant, and b - 1 cannot be
+        identified in closed loop (docs/learner.md), so beta = b - 1 takes {0, -spread,
+        +spread} (``gain_spread``). Gravity: the fitted destabilising mismatch ``self.gamma``;
+        while none has been fitted, also gamma = -``gravity_spread`` (gravity weaker than
+        nominal, which the fit cannot see: it reads only the stiffness a lean needed), so
+        that the policy is chosen for both sides of the box of eq. 2 and not only for the
+        nominal gravity.
+        """
+        spread = self.cfg.gain_spread
+        betas = (0.0, -spread, spread) if spread > 0.0 else (0.0,)
+        gammas = [self.gamma]
+        if self.gamma == 0.0 and self.cfg.gravity_spread > 0.0:
+            gammas.append(-self.cfg.gravity_spread)
+        return np.array([(b, g) for g in gammas for b in betas], dtype=float)
 
     def _hold_term(
         self, x1: np.ndarray, x2: np.ndarray, dt_c: float, n_tail: int, m: int

@@ -46,6 +46,7 @@ SETTINGS = (
     "gravity_shrink",
     "gravity_max",
     "gain_spread",
+    "gravity_spread",
     "lean_guard_tau",
     "lean_guard",
     "fall_angle",
