@@ -136,7 +136,7 @@ class RsTsmcLearner(LearnerBase):
         self.lean_ema = 0.0
         self.theta = np.array([0.0, 0.0, 0.6, 1.6])  # plain TSMC until the first iteration
         self.env = 0.0
-        self.last_refit = -math.inf
+        self.last_slot = -math.inf
         self._pending: str | None = None
         self.last_improve_ms = 0.0
         self._job: ReplayRun | None = None
@@ -175,13 +175,13 @@ class RsTsmcLearner(LearnerBase):
         floor = self._safety_floor(x1, self.lean_ema)
         kappa = self.bounds.clamp((max(k, floor[0]), max(k, floor[1])))
         data_span = (self.samples[-1][0] - self.samples[0][0]) if self.samples else 0.0
-        refit = (
-            t - self.last_refit >= self.cfg.refit_period - 1e-9
-            and data_span >= self.cfg.warmup
-            and len(self.samples) > 10
-        )
+        # Policy iterations on the grid of multiples of refit_period (the first once warmup
+        # seconds of data are in): how long the warm-up is does not shift every later iteration
+        # against the disturbance (warmup 2.5 s gave iterations at 2.5, 4.5, ...: a cliff).
+        slot = math.floor(t / self.cfg.refit_period + 1e-9)
+        refit = slot > self.last_slot and data_span >= self.cfg.warmup and len(self.samples) > 10
         if refit:
-            self.last_refit = t
+            self.last_slot = slot
         self._pending = "refit" if refit else "advance"
         self.last_update_ms = (time.perf_counter() - t0) * 1e3 + self.last_improve_ms
         return LearnerOutput(kappa, self._telemetry(t))
@@ -322,6 +322,11 @@ class RsTsmcLearner(LearnerBase):
         self._job_data = (t, x1, x2, u)
         self._advance_job()
 
+    def _betas(self) -> tuple[float, ...]:
+        """The input-gain hypotheses beta = b - 1 (``gain_spread``)."""
+        spread = self.cfg.gain_spread
+        return (0.0, -spread, spread) if spread > 0.0 else (0.0,)
+
     def _hypotheses(self) -> np.ndarray:
         """The models (beta, gamma) every candidate is replayed under (rows), whose relative
         regrets are combined into its score.
@@ -334,8 +339,7 @@ class RsTsmcLearner(LearnerBase):
         that the policy is chosen for both sides of the box of eq. 2 and not only for the
         nominal gravity.
         """
-        spread = self.cfg.gain_spread
-        betas = (0.0, -spread, spread) if spread > 0.0 else (0.0,)
+        betas = self._betas()
         gammas = [self.gamma]
         if self.gamma == 0.0 and self.cfg.gravity_spread > 0.0:
             gammas.append(-self.cfg.gravity_spread)
@@ -369,7 +373,12 @@ class RsTsmcLearner(LearnerBase):
         self._job = None
         costs = job.costs().reshape(self._n_hyp, -1)
         regret = np.array([relative_regret(c) for c in costs])
-        agg = np.max(regret, axis=0) if self.cfg.gain_worst else np.mean(regret, axis=0)
+        # Regrets of the input-gain hypotheses combine by mean (max with gain_worst), then
+        # those of the gravity hypotheses by mean.
+        n_b = len(self._betas())
+        by_g = regret.reshape(-1, n_b, regret.shape[1])
+        per_g = np.max(by_g, axis=1) if self.cfg.gain_worst else np.mean(by_g, axis=1)
+        agg = np.mean(per_g, axis=0)
         self._select(agg, costs[0])
         self._fit_critic(*self._job_data)
 
@@ -388,8 +397,18 @@ class RsTsmcLearner(LearnerBase):
         # Robustness prior for ties (a window without large |s| says nothing about hi): prefer
         # the candidate whose gains rise more when |s| grows.
         tie = score * (1.0 + 1e-3 * (self.bounds.k_max[0] - cand[:, 1]) + 1e-4 * cand[:, 2])
+        # No lowering mid-lean: while the robot leans beyond lean_x1, only a candidate that
+        # gives at least the current correction at the current envelope may take over. A
+        # window that holds the onset of a lean (or of a pulse) cannot tell a lean that
+        # gravity deepens from one it eases, and lowering the gains then let high-gravity
+        # plants lean again (the relapses of issue 9); the gains are lowered in calm instead.
+        if self.samples and abs(self.samples[-1][1]) > self.cfg.lean_x1:
+            e = np.array(math.sqrt(self.env))
+            now = float(schedule_kappa(e, *self.theta))
+            ks = schedule_kappa(e, cand[:, 0], cand[:, 1], cand[:, 2], cand[:, 3])
+            tie = np.where(ks < now - 1e-9, np.inf, tie)
         best = int(np.argmin(tie))
-        if np.isfinite(score[best]) and (
+        if np.isfinite(tie[best]) and (
             not np.isfinite(current) or score[best] < current * (1.0 - self.cfg.switch_margin)
         ):
             self.improvement = float(1.0 - score[best] / current) if np.isfinite(current) else 1.0
