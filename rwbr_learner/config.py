@@ -41,6 +41,7 @@ class LearnerConfig:
     gain_worst: bool = False  # adp: combine the hypotheses' regrets by max (else by mean)
     gravity_spread: float = 8.0  # adp: 1/s^2, the stabilising gravity mismatch hypothesis
     # replayed while no destabilising one has been fitted (0: off)
+    gravity_fade: float = 1.0  # adp: 1/s^2, fitted gravity at which that hypothesis is gone
     hold_model: bool = True  # adp: replay the gravity drift within a held-torque period
     lean_guard_tau: float = 1.0  # adp: s, running mean of x1 for the lean guard (0: off)
     lean_guard: tuple[float, float] = (0.12, 0.25)  # adp: rad, |mean x1| over which the
@@ -63,6 +64,7 @@ class LearnerConfig:
             "refit_period",
             "lean_x1",
             "gravity_max",
+            "gravity_fade",
         )
         for name in positive:
             v = getattr(self, name)

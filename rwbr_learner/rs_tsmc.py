@@ -333,16 +333,19 @@ class RsTsmcLearner(LearnerBase):
 
         Input gain: eq. 4's input gain is 1 only for the nominal plant, and b - 1 cannot be
         identified in closed loop (docs/learner.md), so beta = b - 1 takes {0, -spread,
-        +spread} (``gain_spread``). Gravity: the fitted destabilising mismatch ``self.gamma``;
-        while none has been fitted, also gamma = -``gravity_spread`` (gravity weaker than
-        nominal, which the fit cannot see: it reads only the stiffness a lean needed), so
-        that the policy is chosen for both sides of the box of eq. 2 and not only for the
-        nominal gravity.
+        +spread} (``gain_spread``). Gravity: the fitted destabilising mismatch ``self.gamma``
+        and, while that is below ``gravity_fade``, also a stabilising one, gamma -
+        ``gravity_spread`` (1 - gamma / gravity_fade): gravity weaker than nominal, which the
+        fit cannot see (it reads only the stiffness a lean needed), so that the policy is
+        chosen for both sides of the box of eq. 2 and not only for the nominal gravity.
         """
         betas = self._betas()
         gammas = [self.gamma]
-        if self.gamma == 0.0 and self.cfg.gravity_spread > 0.0:
-            gammas.append(-self.cfg.gravity_spread)
+        # fading out as the fit reads destabilising gravity (a hard switch at 0 was a cliff:
+        # a fit of 0.5 on the paper plant dropped the hypothesis and changed the policy)
+        fade = self.cfg.gravity_spread * (1.0 - self.gamma / self.cfg.gravity_fade)
+        if fade > 0.0:
+            gammas.append(self.gamma - fade)
         return np.array([(b, g) for g in gammas for b in betas], dtype=float)
 
     def _hold_term(

@@ -47,6 +47,7 @@ SETTINGS = (
     "gravity_max",
     "gain_spread",
     "gravity_spread",
+    "gravity_fade",
     "lean_guard_tau",
     "lean_guard",
     "fall_angle",
