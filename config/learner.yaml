@@ -29,6 +29,9 @@
       gravity_max: 15.0
       gain_spread: 0.15
       gain_worst: false
+      gravity_spread: 8.0
+      gravity_fade: 1.0
+      hold_model: true
       lean_guard_tau: 1.0
       lean_guard:
       - 0.12

@@ -134,6 +134,8 @@ class RsTsmcLearner(LearnerBase):
         self.samples: deque[tuple[float, float, float, float, float]] = deque()
         self.env_hist: deque[tuple[float, float]] = deque()
         self.lean_ema = 0.0
+        self._tick_state = (0.0, 0.0)  # (x1, envelope) at the last tick
+        self._refit_data = np.zeros((0, 5))  # the window the pending iteration evaluates
         self.theta = np.array([0.0, 0.0, 0.6, 1.6])  # plain TSMC until the first iteration
         self.env = 0.0
         self.last_slot = -math.inf
@@ -171,6 +173,7 @@ class RsTsmcLearner(LearnerBase):
                 self.env_hist.popleft()
         else:
             x1 = 0.0
+        self._tick_state = (x1, self.env)
         k = float(schedule_kappa(np.array(math.sqrt(self.env)), *self.theta))
         floor = self._safety_floor(x1, self.lean_ema)
         kappa = self.bounds.clamp((max(k, floor[0]), max(k, floor[1])))
@@ -182,6 +185,8 @@ class RsTsmcLearner(LearnerBase):
         refit = slot > self.last_slot and data_span >= self.cfg.warmup and len(self.samples) > 10
         if refit:
             self.last_slot = slot
+            # the data of this tick: improve() may run after more samples came in
+            self._refit_data = self._window()
         self._pending = "refit" if refit else "advance"
         self.last_update_ms = (time.perf_counter() - t0) * 1e3 + self.last_improve_ms
         return LearnerOutput(kappa, self._telemetry(t))
@@ -257,7 +262,7 @@ class RsTsmcLearner(LearnerBase):
         return data[data[:, 0] >= t_end - self.cfg.window]
 
     def _iterate(self) -> None:
-        data = self._window()
+        data = self._refit_data
         t, x1, x2, _, u = data.T
         dts = np.diff(t)
         dt_c = float(np.median(dts))
@@ -405,8 +410,11 @@ class RsTsmcLearner(LearnerBase):
         # window that holds the onset of a lean (or of a pulse) cannot tell a lean that
         # gravity deepens from one it eases, and lowering the gains then let high-gravity
         # plants lean again (the relapses of issue 9); the gains are lowered in calm instead.
-        if self.samples and abs(self.samples[-1][1]) > self.cfg.lean_x1:
-            e = np.array(math.sqrt(self.env))
+        # (the state of the last tick, not of the last sample: improve() may run before or after
+        # the next samples came in, and the choice must not depend on which)
+        x1_tick, env_tick = self._tick_state
+        if abs(x1_tick) > self.cfg.lean_x1:
+            e = np.array(math.sqrt(env_tick))
             now = float(schedule_kappa(e, *self.theta))
             ks = schedule_kappa(e, cand[:, 0], cand[:, 1], cand[:, 2], cand[:, 3])
             tie = np.where(ks < now - 1e-9, np.inf, tie)
