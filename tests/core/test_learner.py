@@ -8,6 +8,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from rwbr_common.model import NOMINAL_PARAMS, TRUE_PARAMS
 from rwbr_control.tsmc import KappaBounds, Tsmc, TsmcGains
 from rwbr_learner.base import ControlSample
 from rwbr_learner.basis_functions import kappa_from_u_adp, u_adp_interval
@@ -15,7 +16,7 @@ from rwbr_learner.config import LearnerConfig
 from rwbr_learner.disturbance_replay import ReplayRun
 from rwbr_learner.factory import make_learner
 from rwbr_learner.radp import RadpActorCritic
-from rwbr_learner.rs_tsmc import fit_gravity
+from rwbr_learner.rs_tsmc import RsTsmcLearner, fit_gravity
 from rwbr_tools.episode import EpisodeConfig, run_episode
 
 SQRT3 = math.sqrt(3.0)
@@ -163,6 +164,10 @@ def test_bad_learner_settings_are_refused():
         LearnerConfig(lean_guard=(0.3, 0.1))
     with pytest.raises(ValueError, match="lean_guard_tau"):
         LearnerConfig(lean_guard_tau=math.inf)
+    with pytest.raises(ValueError, match="gravity_spread"):
+        LearnerConfig(gravity_spread=-1.0)
+    with pytest.raises(ValueError, match="gravity_fade"):
+        LearnerConfig(gravity_fade=0.0)
     with pytest.raises(ValueError, match="mode"):
         make_learner("pid")
     lrn = make_learner("rs-tsmc")
@@ -236,7 +241,7 @@ def test_gravity_fit_reads_a_lean_and_ignores_no_lean():
 def _held_lean(lrn, x1: float, seconds: float) -> tuple[float, float]:
     """Feed a learner a robot held still at roll x1 with a policy of the lowest gains."""
     lrn.theta = np.array([-0.8, -0.8, 0.6, 1.6])
-    lrn.last_refit = math.inf  # no policy iteration: only the live floor acts
+    lrn.last_slot = math.inf  # no policy iteration: only the live floor acts
     out = (0.0, 0.0)
     for k in range(round(seconds / 0.04)):
         t = 0.04 * k
@@ -271,3 +276,88 @@ def test_input_gain_hypotheses_replay_the_recorded_policy_exactly():
     c = run.costs()
     assert c[1] == pytest.approx(c[0], rel=1e-9) and c[2] == pytest.approx(c[0], rel=1e-9)
     assert abs(c[4] - c[3]) > 1e-3 * c[3] and abs(c[5] - c[3]) > 1e-3 * c[3]
+
+
+def test_hold_model_makes_the_replay_predict_the_true_plant():
+    # Data of plain TSMC on the paper's plant (case 1, 50 s); replayed with the plant's own
+    # input gain and gravity mismatch, constant corrections are predicted within 2 % of their
+    # real V_c only with the gravity drift within a held period modelled (without it, the
+    # lowest gains are rated about 10 % too cheap).
+    p, n = TRUE_PARAMS, NOMINAL_PARAMS
+    rec = run_episode(EpisodeConfig(case=1, controller="tsmc")).series
+    x1, x2, u = rec["x1"], rec["x2"], rec["u"]
+    d_star = np.diff(x2) / DT - u[:-1]
+    ks = np.array([0.8, -0.8])
+    theta = np.column_stack([ks, ks, [0.6, 0.6], [1.6, 1.6]])
+    beta = (n.J - n.I2) / (p.J - p.I2) - 1.0
+    gamma = (p.M - n.M) * p.g / (p.J - p.I2)
+    model = (np.full(2, beta), np.full(2, gamma), u[:-1], np.sin(x1[:-1]))
+    hold = (p.M * p.g / (p.J - p.I2) * DT / 2.0, np.cos(x1[:-1]) * x2[:-1])
+    real = [
+        run_episode(EpisodeConfig(case=1, controller="tsmc", const_kappa=(k, k))).V_c for k in ks
+    ]
+    costs = {}
+    for name, h in (("hold", hold), ("no hold", None)):
+        run = ReplayRun(x1[0], x2[0], d_star, DT, 2, TsmcGains(), theta, 0.2, 0.0, (1.0, 1.0),
+                        1.0, 1.0, None, model, h)  # fmt: skip
+        run.advance(len(d_star))
+        costs[name] = run.costs()
+    assert costs["hold"] == pytest.approx(real, rel=0.02)
+    assert costs["no hold"][1] < 0.95 * real[1]
+
+
+def _telemetry(case: int, seconds: float) -> list[ControlSample]:
+    s = run_episode(EpisodeConfig(case=case, controller="tsmc", duration=seconds)).series
+    cols = ("t", "x1", "x2", "s", "s", "s", "u_tsmc", "u_adp", "u")
+    return [ControlSample(*(float(s[c][k]) for c in cols)) for k in range(len(s["t"]))]
+
+
+def test_a_deferred_policy_iteration_gives_what_an_immediate_one_gives():
+    # A node runs improve() right after publishing; the batch episode and the offline replay
+    # let the next tick run it, when two more samples are in. Both must give the same kappa.
+    samples = _telemetry(2, 14.0)
+    outs = []
+    for immediate in (True, False):
+        lrn = make_learner("rs-tsmc")
+        kappas = []
+        for k, smp in enumerate(samples):
+            lrn.observe(smp)
+            if k % 2 == 0:
+                out = lrn.tick(smp.t)
+                kappas.append((out.kappa, out.telemetry["replay_cost"]))
+                if immediate:
+                    lrn.improve()
+        outs.append(kappas)
+    assert outs[0] == outs[1]  # same corrections, same replayed costs (nan before the first)
+    assert len({k for k, _ in outs[0]}) > 3  # it learned something on the way
+
+
+def _choose(lrn: RsTsmcLearner, x1: float) -> np.ndarray:
+    """Theta after one selection whose replay favours the lowest constant gains."""
+    lrn.theta = np.array([0.8, 0.8, 0.05, 0.3])
+    lrn.regret_hist.clear()
+    lrn._tick_state = (x1, 0.0)
+    regret = np.full(len(lrn.grid) + 1, 2.0)
+    regret[np.flatnonzero(np.all(lrn.grid == [-0.8, -0.8, 0.05, 0.3], axis=1))] = 1.0
+    lrn._select(regret, regret)
+    return lrn.theta
+
+
+def test_gains_are_not_lowered_while_the_robot_leans():
+    lrn = make_learner("rs-tsmc")
+    assert isinstance(lrn, RsTsmcLearner)
+    assert _choose(lrn, 0.3).tolist() == [0.8, 0.8, 0.05, 0.3]  # leaning: kept
+    assert _choose(lrn, -0.3).tolist() == [0.8, 0.8, 0.05, 0.3]
+    assert _choose(lrn, 0.02).tolist() == [-0.8, -0.8, 0.05, 0.3]  # upright: lowered
+
+
+def test_the_stabilising_gravity_hypothesis_fades_out_as_gravity_is_fitted():
+    lrn = make_learner("rs-tsmc")
+    assert isinstance(lrn, RsTsmcLearner)
+    gammas = []
+    for g in (0.0, 0.5, 1.0, 4.0):
+        lrn.gamma = g
+        h = lrn._hypotheses()
+        assert sorted(set(h[:, 0])) == pytest.approx([-0.15, 0.0, 0.15])
+        gammas.append(sorted(set(h[:, 1])))
+    assert gammas == [[-8.0, 0.0], [-3.5, 0.5], [1.0], [4.0]]
