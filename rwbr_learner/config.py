@@ -40,7 +40,7 @@ class LearnerConfig:
     gain_spread: float = 0.15  # adp: input-gain hypotheses b - 1 in {-x, 0, +x} (0: off)
     gain_worst: bool = False  # adp: combine the hypotheses' regrets by max (else by mean)
     gravity_spread: float = 8.0  # adp: 1/s^2, the stabilising gravity mismatch hypothesis
-    # replayed while no destabilising one has been fitted (0: off)
+    # replayed while the fit reads no destabilising one, fading out by gravity_fade (0: off)
     gravity_fade: float = 1.0  # adp: 1/s^2, fitted gravity at which that hypothesis is gone
     hold_model: bool = True  # adp: replay the gravity drift within a held-torque period
     lean_guard_tau: float = 1.0  # adp: s, running mean of x1 for the lean guard (0: off)

@@ -14,7 +14,10 @@ iteration -- but changes what the critic and the actor are:
   follows the robot's lean, a gravity mismatch gamma sin(x1), is not exogenous: where a one-sided
   lean shows it, gamma is fitted (:func:`fit_gravity`, an upper bound the data cannot rule out),
   kept, and replayed as a model (d* + gamma (sin x1 - sin x1_rec)), so a low-gain policy that
-  would lean on a plant with more gravity than nominal is seen to lean. For reporting, the paper's
+  would lean on a plant with more gravity than nominal is seen to lean. The gravity that drifts
+  within a held-torque period (eq. 4 holds in continuous time only) is replayed as a model too
+  (``hold_model``), and every candidate is scored over input-gain and gravity hypotheses
+  (:meth:`RsTsmcLearner._hypotheses`). For reporting, the paper's
   critic W_c^T phi(X) (eq. 20) is also fitted to the same data by the integral Bellman equation.
 * Actor: kappa = [k, k] with k = lo + (hi - lo) clip((e - e0) / (e1 - e0), 0, 1), a monotone
   schedule on the envelope e of |s| (low gains while |s| is small, higher when it grows): the
@@ -22,7 +25,8 @@ iteration -- but changes what the critic and the actor are:
   ranges over a grid inside K, so every output is in K by construction.
 * Improvement: every ``refit_period`` seconds each candidate is scored by its worst relative
   regret (replayed V_c over the best candidate's) over the last ``memory`` evaluations; the
-  best becomes the policy if it beats the current one by ``switch_margin`` (hysteresis).
+  best becomes the policy if it beats the current one by ``switch_margin`` (hysteresis); while
+  the robot leans beyond ``lean_x1`` no candidate may lower the current correction.
 * Safety floor: kappa_i >= f(|x1|), rising from kappa_min to 0 over ``safety_x1``: the gains are
   never lowered while the robot is far from upright, a shrinking of K that keeps the finite-time
   reaching of Assumption 2 where the reproduction found K alone does not (case 2's pulses).
@@ -82,6 +86,12 @@ def fit_gravity(
     ls = (cs[n:] - cs[:-n]) / n
     g = float(np.dot(ld, ls) / (np.dot(ls, ls) + shrink * len(ls)))
     return min(gamma_max, max(0.0, weight * g))
+
+
+def with_tail(per_step: np.ndarray, n_tail: int, m: int) -> np.ndarray:
+    """A recorded per-step sequence continued for ``n_tail`` steps at the mean of its last
+    ``m`` values (the replay's tail, see :meth:`RsTsmcLearner._iterate`)."""
+    return np.concatenate((per_step, np.full(n_tail, float(np.mean(per_step[-m:])))))
 
 
 def relative_regret(costs: np.ndarray) -> np.ndarray:
@@ -276,10 +286,9 @@ class RsTsmcLearner(LearnerBase):
         # cannot look cheap by leaving the robot tilted at the window's end (truncation bias).
         n_tail = round(self.cfg.tail / dt_c)
         m = max(1, round(0.2 / dt_c))
-        d_star = np.concatenate((d_star, np.full(n_tail, float(np.mean(d_star[-m:])))))
-        u_rec = np.concatenate((u[:-1], np.full(n_tail, float(np.mean(u[-m - 1 : -1])))))
-        sx = np.sin(x1)
-        s_rec = np.concatenate((sx[:-1], np.full(n_tail, float(np.mean(sx[-m - 1 : -1])))))
+        d_star = with_tail(d_star, n_tail, m)
+        u_rec = with_tail(u[:-1], n_tail, m)
+        s_rec = with_tail(np.sin(x1[:-1]), n_tail, m)
         cand = np.vstack((self.grid, self.theta[None, :]))
         # Gravity mismatch gamma (eq. 4's d* holds (M - M_N) g sin(x1) / (J - I2), which the
         # policy changes through x1): fitted where the data shows it, replayed as a model.
@@ -367,9 +376,8 @@ class RsTsmcLearner(LearnerBase):
         :class:`~rwbr_learner.disturbance_replay.ReplayRun`; None when ``hold_model`` is off."""
         if self.hold_gain == 0.0:
             return None
-        rec = np.cos(x1) * x2
-        tail = np.full(n_tail, float(np.mean(rec[-m - 1 : -1])))
-        return (self.hold_gain * dt_c / 2.0, np.concatenate((rec[:-1], tail)))
+        rec = with_tail(np.cos(x1[:-1]) * x2[:-1], n_tail, m)
+        return (self.hold_gain * dt_c / 2.0, rec)
 
     def _advance_job(self) -> None:
         job = self._job
