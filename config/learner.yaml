@@ -19,6 +19,7 @@
       - 0.35
       - 0.55
       safety_kappa: 0.0
+      rescue_x1: 0.2
       memory: 3
       gravity_fit: 4.0
       lean_x1: 0.1

@@ -29,7 +29,9 @@ class LearnerConfig:
     eval_chunks: int = 4  # adp: learner ticks one policy evaluation is spread over
     switch_margin: float = 0.01  # adp: switch policy only if it is this much (relative) better
     safety_x1: tuple[float, float] = (0.35, 0.55)  # rad: kappa floor rises to 0 over this |x1|
-    safety_kappa: float = 0.0  # adp: the kappa floor's value at safety_x1[1] and beyond
+    safety_kappa: float = 0.0  # adp: the kappa floor's value at safety_x1[1]
+    rescue_x1: float = 0.2  # adp: rad, beyond safety_x1[1] the floor rises on to the top of K
+    # over this much more |x1| (0: it stays at safety_kappa)
     memory: int = 3  # adp: a candidate scores its worst regret over this many evaluations
     gravity_fit: float = 4.0  # adp: s, moving average of the gravity-mismatch fit (0: off)
     lean_x1: float = 0.1  # rad: |x1| beyond which a sample counts as leaning
@@ -95,6 +97,7 @@ class LearnerConfig:
             "gravity_shrink",
             "gain_spread",
             "gravity_spread",
+            "rescue_x1",
             "lean_guard_tau",
         ):
             v = getattr(self, name)

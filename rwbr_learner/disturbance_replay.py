@@ -63,7 +63,7 @@ class ReplayRun:
         q_diag: tuple[float, float],
         r: float,
         fall_angle: float,
-        floor: tuple[float, float, float, float] | None = None,
+        floor: tuple[tuple[float, ...], tuple[float, ...]] | None = None,
         model: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None = None,
         hold: tuple[float, np.ndarray] | None = None,
     ) -> None:
@@ -82,7 +82,8 @@ class ReplayRun:
                 list(u_rec),
                 list(s_rec),
             )
-        #: the learner's safety floor (x1_lo, x1_hi, kappa_lo, kappa_hi), replayed as applied
+        #: the learner's safety floor on kappa, piecewise linear in |x1| through the points
+        #: (|x1| values, kappa values), replayed as applied
         self.floor = floor
         self.theta = theta
         self.d = d_star.tolist()
@@ -135,9 +136,7 @@ class ReplayRun:
                 env = (1.0 - ea) * env + ea * s * s
                 pending = schedule_kappa(sqrt(env), lo, hi, e0, e1)
                 if self.floor is not None:
-                    f0, f1, k0, k1 = self.floor
-                    w = np.clip((ax1 - f0) / (f1 - f0), 0.0, 1.0)
-                    pending = maximum(pending, k0 + (k1 - k0) * w)
+                    pending = maximum(pending, np.interp(ax1, *self.floor))
             if model is None:
                 x2n = x2 + dt * (u + d[k])
             else:

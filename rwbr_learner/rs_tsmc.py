@@ -247,24 +247,34 @@ class RsTsmcLearner(LearnerBase):
         return min(1.0, self.dt / tau) if tau > 0.0 else 0.0
 
     def _safety_floor(self, x1: float, lean: float = 0.0) -> tuple[float, float]:
-        lo_x, hi_x = self.cfg.safety_x1
-        w = min(1.0, max(0.0, (abs(x1) - lo_x) / (hi_x - lo_x)))
+        """kappa_i >= this, from |x1| (:meth:`floor_points`) and the lean guard."""
+        floor = [float(np.interp(abs(x1), *self.floor_points(i))) for i in (0, 1)]
         if self._lean_alpha() > 0.0:  # lean guard: a one-sided mean of x1 raises the floor too
             g0, g1 = self.cfg.lean_guard
             held = min(abs(lean), abs(x1)) if lean * x1 > 0.0 else 0.0  # still leaning that way
-            w = max(w, min(1.0, max(0.0, (held - g0) / (g1 - g0))))
-        top = self.cfg.safety_kappa
-        b = self.bounds
-        return (
-            b.k_min[0] + (min(top, b.k_max[0]) - b.k_min[0]) * w,
-            b.k_min[1] + (min(top, b.k_max[1]) - b.k_min[1]) * w,
-        )
+            w = min(1.0, max(0.0, (held - g0) / (g1 - g0)))
+            b, top = self.bounds, self.cfg.safety_kappa
+            floor = [
+                max(f, b.k_min[i] + (min(top, b.k_max[i]) - b.k_min[i]) * w)
+                for i, f in enumerate(floor)
+            ]
+        return (floor[0], floor[1])
 
-    def _floor_spec(self) -> tuple[float, float, float, float]:
-        """The safety floor for the replay (equal gains: the tighter of the two bounds)."""
+    def floor_points(self, i: int | None = None) -> tuple[tuple[float, ...], tuple[float, ...]]:
+        """The safety floor on kappa_i as points (|x1|, kappa) of a piecewise-linear function:
+        kappa_min up to safety_x1[0], rising to ``safety_kappa`` at safety_x1[1] (gains are not
+        lowered while the robot is far from upright), then to the top of K at safety_x1[1] +
+        ``rescue_x1`` (near a fall the gains are raised: plain TSMC falls on some plants of the
+        box that the highest gains keep up). ``i`` None: equal gains, the tighter bounds (the
+        replay's)."""
+        b = self.bounds
+        k_min = max(b.k_min) if i is None else b.k_min[i]
+        k_max = min(b.k_max) if i is None else b.k_max[i]
         lo_x, hi_x = self.cfg.safety_x1
-        k_lo = max(self.bounds.k_min)
-        return (lo_x, hi_x, k_lo, min(self.cfg.safety_kappa, min(self.bounds.k_max)))
+        top = min(self.cfg.safety_kappa, k_max)
+        if self.cfg.rescue_x1 <= 0.0:
+            return ((lo_x, hi_x), (k_min, top))
+        return ((lo_x, hi_x, hi_x + self.cfg.rescue_x1), (k_min, top, k_max))
 
     def _window(self) -> np.ndarray:
         data = np.array(self.samples)
@@ -328,7 +338,7 @@ class RsTsmcLearner(LearnerBase):
             self.q_diag,
             self.r,
             self.cfg.fall_angle,
-            self._floor_spec(),
+            self.floor_points(),
             model,
             hold,
         )

@@ -361,3 +361,15 @@ def test_the_stabilising_gravity_hypothesis_fades_out_as_gravity_is_fitted():
         assert sorted(set(h[:, 0])) == pytest.approx([-0.15, 0.0, 0.15])
         gammas.append(sorted(set(h[:, 1])))
     assert gammas == [[-8.0, 0.0], [-3.5, 0.5], [1.0], [4.0]]
+
+
+def test_the_safety_floor_rises_to_the_top_of_K_near_a_fall():
+    lrn = make_learner("rs-tsmc")
+    assert isinstance(lrn, RsTsmcLearner)
+    # (|x1|, kappa): kappa_min up to 0.35 rad, 0 (plain TSMC) at 0.55, the top of K at 0.75
+    assert lrn.floor_points() == ((0.35, 0.55, 0.75), (-0.8, 0.0, 0.8))
+    floor = [lrn._safety_floor(x)[0] for x in (0.2, 0.45, 0.55, 0.65, -0.75, 1.0)]
+    assert floor == pytest.approx([-0.8, -0.4, 0.0, 0.4, 0.8, 0.8])
+    off = make_learner("rs-tsmc", LearnerConfig(rescue_x1=0.0))
+    assert isinstance(off, RsTsmcLearner)
+    assert off._safety_floor(1.0)[0] == pytest.approx(0.0)

@@ -39,6 +39,7 @@ SETTINGS = (
     "switch_margin",
     "safety_x1",
     "safety_kappa",
+    "rescue_x1",
     "memory",
     "gravity_fit",
     "lean_x1",
