@@ -21,7 +21,7 @@
       safety_kappa: 0.0
       rescue_x1: 0.2
       memory: 3
-      gravity_fit: 2.5
+      gravity_fit: 4.0
       lean_x1: 0.1
       lean_fraction:
       - 0.3

@@ -33,7 +33,7 @@ class LearnerConfig:
     rescue_x1: float = 0.2  # adp: rad, beyond safety_x1[1] the floor rises on to the top of K
     # over this much more |x1| (0: it stays at safety_kappa)
     memory: int = 3  # adp: a candidate scores its worst regret over this many evaluations
-    gravity_fit: float = 2.5  # adp: s, moving average of the gravity-mismatch fit (0: off)
+    gravity_fit: float = 4.0  # adp: s, moving average of the gravity-mismatch fit (0: off)
     lean_x1: float = 0.1  # rad: |x1| beyond which a sample counts as leaning
     lean_fraction: tuple[float, float] = (0.3, 0.7)  # adp: share of the window leaning one way
     # over which the gravity fit is weighed in from 0 to 1
