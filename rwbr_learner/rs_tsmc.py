@@ -136,6 +136,8 @@ class RsTsmcLearner(LearnerBase):
         #: drifts within the period while the torque is held (see :meth:`_hold_term`)
         self.hold_gain = nominal.M * nominal.g / (nominal.J - nominal.I2) if cfg.hold_model else 0.0
         super().__init__(cfg, gains=gains, bounds=bounds, q_diag=q_diag, r=r, dt=dt)
+        #: the safety floor's points per gain and for the replay (settings are fixed)
+        self._floors = (self.floor_points(0), self.floor_points(1), self.floor_points())
 
     # --- Learner protocol -----------------------------------------------------------------
 
@@ -144,7 +146,7 @@ class RsTsmcLearner(LearnerBase):
         self.samples: deque[tuple[float, float, float, float, float]] = deque()
         self.env_hist: deque[tuple[float, float]] = deque()
         self.lean_ema = 0.0
-        self._tick_state = (0.0, 0.0)  # (x1, envelope) at the last tick
+        self._tick_x1 = 0.0  # x1 at the last tick
         self._refit_data = np.zeros((0, 5))  # the window the pending iteration evaluates
         self.theta = np.array([0.0, 0.0, 0.6, 1.6])  # plain TSMC until the first iteration
         self.env = 0.0
@@ -183,7 +185,7 @@ class RsTsmcLearner(LearnerBase):
                 self.env_hist.popleft()
         else:
             x1 = 0.0
-        self._tick_state = (x1, self.env)
+        self._tick_x1 = x1
         k = float(schedule_kappa(np.array(math.sqrt(self.env)), *self.theta))
         floor = self._safety_floor(x1, self.lean_ema)
         kappa = self.bounds.clamp((max(k, floor[0]), max(k, floor[1])))
@@ -248,7 +250,7 @@ class RsTsmcLearner(LearnerBase):
 
     def _safety_floor(self, x1: float, lean: float = 0.0) -> tuple[float, float]:
         """kappa_i >= this, from |x1| (:meth:`floor_points`) and the lean guard."""
-        floor = [float(np.interp(abs(x1), *self.floor_points(i))) for i in (0, 1)]
+        floor = [float(np.interp(abs(x1), *self._floors[i])) for i in (0, 1)]
         if self._lean_alpha() > 0.0:  # lean guard: a one-sided mean of x1 raises the floor too
             g0, g1 = self.cfg.lean_guard
             held = min(abs(lean), abs(x1)) if lean * x1 > 0.0 else 0.0  # still leaning that way
@@ -321,7 +323,7 @@ class RsTsmcLearner(LearnerBase):
         cand = np.vstack([cand] * len(hyps))
         beta = np.repeat(hyps[:, 0], n_c)
         gamma = np.repeat(hyps[:, 1], n_c)
-        model = (beta, gamma, u_rec, s_rec)
+        model = (beta, gamma, u_rec, s_rec) if hyps.any() else None  # None: d* as recorded
         hold = self._hold_term(x1, x2, dt_c, n_tail, m)
         # The evaluation is spread over ``eval_chunks`` learner ticks (same data snapshot), so
         # that no single tick of the 25 Hz loop carries the whole replay.
@@ -338,7 +340,7 @@ class RsTsmcLearner(LearnerBase):
             self.q_diag,
             self.r,
             self.cfg.fall_angle,
-            self.floor_points(),
+            self._floors[2],
             model,
             hold,
         )
@@ -428,11 +430,11 @@ class RsTsmcLearner(LearnerBase):
         # window that holds the onset of a lean (or of a pulse) cannot tell a lean that
         # gravity deepens from one it eases, and lowering the gains then let high-gravity
         # plants lean again (the relapses of issue 9); the gains are lowered in calm instead.
-        # (the state of the last tick, not of the last sample: improve() may run before or after
-        # the next samples came in, and the choice must not depend on which)
-        x1_tick, env_tick = self._tick_state
-        if abs(x1_tick) > self.cfg.lean_x1:
-            e = np.array(math.sqrt(env_tick))
+        # (x1 of the last tick, not of the last sample: improve() may run before or after the
+        # next samples came in, and the choice must not depend on which; the envelope is the
+        # last tick's either way, as ticks update it after running improve())
+        if abs(self._tick_x1) > self.cfg.lean_x1:
+            e = np.array(math.sqrt(self.env))
             now = float(schedule_kappa(e, *self.theta))
             ks = schedule_kappa(e, cand[:, 0], cand[:, 1], cand[:, 2], cand[:, 3])
             tie = np.where(ks < now - 1e-9, np.inf, tie)
