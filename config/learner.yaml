@@ -21,7 +21,7 @@
       safety_kappa: 0.0
       rescue_x1: 0.2
       memory: 3
-      gravity_fit: 4.0
+      gravity_fit: 2.5
       lean_x1: 0.1
       lean_fraction:
       - 0.3
@@ -32,6 +32,10 @@
       gain_worst: false
       gravity_spread: 8.0
       gravity_fade: 1.0
+      spread_lean:
+      - 0.1
+      - 0.2
+      falling: true
       hold_model: true
       lean_guard_tau: 1.0
       lean_guard:

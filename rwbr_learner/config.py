@@ -33,7 +33,7 @@ class LearnerConfig:
     rescue_x1: float = 0.2  # adp: rad, beyond safety_x1[1] the floor rises on to the top of K
     # over this much more |x1| (0: it stays at safety_kappa)
     memory: int = 3  # adp: a candidate scores its worst regret over this many evaluations
-    gravity_fit: float = 4.0  # adp: s, moving average of the gravity-mismatch fit (0: off)
+    gravity_fit: float = 2.5  # adp: s, moving average of the gravity-mismatch fit (0: off)
     lean_x1: float = 0.1  # rad: |x1| beyond which a sample counts as leaning
     lean_fraction: tuple[float, float] = (0.3, 0.7)  # adp: share of the window leaning one way
     # over which the gravity fit is weighed in from 0 to 1
@@ -44,6 +44,9 @@ class LearnerConfig:
     gravity_spread: float = 8.0  # adp: 1/s^2, the stabilising gravity mismatch hypothesis
     # replayed while the fit reads no destabilising one, fading out by gravity_fade (0: off)
     gravity_fade: float = 1.0  # adp: 1/s^2, fitted gravity at which that hypothesis is gone
+    spread_lean: tuple[float, float] = (0.1, 0.2)  # adp: share of the window beyond lean_x1
+    # (either side) over which that hypothesis is weighed in from 0 to 1 ((0, 0): always)
+    falling: bool = True  # adp: the actor's schedules may also lower the gains as |s| grows
     hold_model: bool = True  # adp: replay the gravity drift within a held-torque period
     lean_guard_tau: float = 1.0  # adp: s, running mean of x1 for the lean guard (0: off)
     lean_guard: tuple[float, float] = (0.12, 0.25)  # adp: rad, |mean x1| over which the
@@ -103,6 +106,12 @@ class LearnerConfig:
             v = getattr(self, name)
             if not (math.isfinite(v) and v >= 0):
                 raise ValueError(f"learner {name} must be finite and >= 0, got {v!r}")
+        s0, s1 = self.spread_lean
+        if not (0.0 <= s0 <= s1 <= 1.0 and (s1 > s0 or s1 == 0.0)):
+            raise ValueError(
+                "learner spread_lean must be 0 <= lo < hi <= 1 (or 0, 0: always), "
+                f"got {self.spread_lean!r}"
+            )
         g0, g1 = self.lean_guard
         if not (0.0 <= g0 < g1):
             raise ValueError(f"learner lean_guard must be 0 <= lo < hi, got {self.lean_guard!r}")

@@ -104,13 +104,19 @@ def relative_regret(costs: np.ndarray) -> np.ndarray:
     return np.where(np.isfinite(costs), costs / best, np.inf)
 
 
-def candidate_grid(bounds: KappaBounds) -> np.ndarray:
-    """Actor parameters theta = (lo, hi, e0, e1), lo <= hi, lo and hi on a grid inside K."""
+def candidate_grid(bounds: KappaBounds, falling: bool = True) -> np.ndarray:
+    """Actor parameters theta = (lo, hi, e0, e1), lo and hi on a grid inside K: schedules whose
+    gains rise as |s| grows (lo < hi), constants (lo = hi) and, with ``falling``, schedules
+    whose gains fall (lo > hi)."""
     kmin = max(bounds.k_min)
     kmax = min(bounds.k_max)
     levels = np.linspace(kmin, kmax, LEVELS)
     rows = [
-        (lo, hi, e0, e1) for lo in levels for hi in levels if hi >= lo for (e0, e1) in BREAKPOINTS
+        (lo, hi, e0, e1)
+        for lo in levels
+        for hi in levels
+        if falling or hi >= lo
+        for (e0, e1) in BREAKPOINTS
     ]
     return np.array(rows, dtype=float)
 
@@ -131,7 +137,7 @@ class RsTsmcLearner(LearnerBase):
         dt: float = 0.04,
         nominal: RwbrParams = NOMINAL_PARAMS,
     ) -> None:
-        self.grid = candidate_grid(bounds)
+        self.grid = candidate_grid(bounds, cfg.falling)
         #: M_N g / (J_N - I2_N) (1/s^2): the gravity that eq. 4 cancels at each sample and that
         #: drifts within the period while the torque is held (see :meth:`_hold_term`)
         self.hold_gain = nominal.M * nominal.g / (nominal.J - nominal.I2) if cfg.hold_model else 0.0
@@ -160,6 +166,7 @@ class RsTsmcLearner(LearnerBase):
         self.regret_hist: deque[np.ndarray] = deque()
         self.gamma = 0.0
         self._n_hyp = 1
+        self._lean_share = 0.0  # share of the last iteration's window beyond lean_x1
         self.improvement = 0.0
         self.w_c = np.zeros(7)
 
@@ -317,6 +324,7 @@ class RsTsmcLearner(LearnerBase):
                 c.gravity_max,
             )
             self.gamma = max(self.gamma, g)  # a plant parameter: once seen, kept
+        self._lean_share = float(np.mean(np.abs(x1) > self.cfg.lean_x1))
         hyps = self._hypotheses()
         self._n_hyp = len(hyps)
         n_c = len(cand)
@@ -370,6 +378,12 @@ class RsTsmcLearner(LearnerBase):
         # fading out as the fit reads destabilising gravity (a hard switch at 0 was a cliff:
         # a fit of 0.5 on the paper plant dropped the hypothesis and changed the policy)
         fade = self.cfg.gravity_spread * (1.0 - self.gamma / self.cfg.gravity_fade)
+        # ... and only where the window shows leans (the pulses of case 2, where it pays):
+        # in calm windows it chose higher gains than pay on the plants whose gravity is not
+        # weaker than nominal (round 4, docs/learner.md)
+        s0, s1 = self.cfg.spread_lean
+        if s1 > 0.0:
+            fade *= min(1.0, max(0.0, (self._lean_share - s0) / (s1 - s0)))
         if fade > 0.0:
             gammas.append(self.gamma - fade)
         return np.array([(b, g) for g in gammas for b in betas], dtype=float)

@@ -13,14 +13,14 @@ from rwbr_tools.episode import EpisodeConfig, run_episode
 
 #: Every setting the default (adp) learner reads, with its value moved by -25 % and +25 %.
 #: Integers round to the nearest whole value that differs; safety_kappa (0 by default) moves by
-#: +-25 % of the width of K (0.4); the ranges safety_x1, lean_fraction and lean_guard move both
-#: ends.
+#: +-25 % of the width of K (0.4); the ranges safety_x1, lean_fraction, lean_guard and
+#: spread_lean move both ends.
 BASE = LearnerConfig()
 
 
 def _moved(name: str, f: float) -> object:
     v = getattr(BASE, name)
-    if name in ("safety_x1", "lean_fraction", "lean_guard"):
+    if name in ("safety_x1", "lean_fraction", "lean_guard", "spread_lean"):
         return (v[0] * f, v[1] * f)
     if name == "safety_kappa":
         return v + (f - 1.0) * 1.6
@@ -49,6 +49,7 @@ SETTINGS = (
     "gain_spread",
     "gravity_spread",
     "gravity_fade",
+    "spread_lean",
     "lean_guard_tau",
     "lean_guard",
     "fall_angle",
