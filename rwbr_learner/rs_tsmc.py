@@ -166,7 +166,6 @@ class RsTsmcLearner(LearnerBase):
         self.regret_hist: deque[np.ndarray] = deque()
         self.gamma = 0.0
         self._n_hyp = 1
-        self._lean_share = 0.0  # share of the last iteration's window beyond lean_x1
         self.improvement = 0.0
         self.w_c = np.zeros(7)
 
@@ -324,8 +323,7 @@ class RsTsmcLearner(LearnerBase):
                 c.gravity_max,
             )
             self.gamma = max(self.gamma, g)  # a plant parameter: once seen, kept
-        self._lean_share = float(np.mean(np.abs(x1) > self.cfg.lean_x1))
-        hyps = self._hypotheses()
+        hyps = self._hypotheses(float(np.mean(np.abs(x1) > self.cfg.lean_x1)))
         self._n_hyp = len(hyps)
         n_c = len(cand)
         cand = np.vstack([cand] * len(hyps))
@@ -361,7 +359,7 @@ class RsTsmcLearner(LearnerBase):
         spread = self.cfg.gain_spread
         return (0.0, -spread, spread) if spread > 0.0 else (0.0,)
 
-    def _hypotheses(self) -> np.ndarray:
+    def _hypotheses(self, lean_share: float) -> np.ndarray:
         """The models (beta, gamma) every candidate is replayed under (rows), whose relative
         regrets are combined into its score.
 
@@ -371,7 +369,9 @@ class RsTsmcLearner(LearnerBase):
         and, while that is below ``gravity_fade``, also a stabilising one, gamma -
         ``gravity_spread`` (1 - gamma / gravity_fade): gravity weaker than nominal, which the
         fit cannot see (it reads only the stiffness a lean needed), so that the policy is
-        chosen for both sides of the box of eq. 2 and not only for the nominal gravity.
+        chosen for both sides of the box of eq. 2 and not only for the nominal gravity; it is
+        weighed in by ``lean_share``, the share of the window's samples beyond ``lean_x1``
+        (ramped over ``spread_lean``): in case 2's pulses, where it pays, not in calm windows.
         """
         betas = self._betas()
         gammas = [self.gamma]
@@ -383,7 +383,7 @@ class RsTsmcLearner(LearnerBase):
         # weaker than nominal (round 4, docs/learner.md)
         s0, s1 = self.cfg.spread_lean
         if s1 > 0.0:
-            fade *= min(1.0, max(0.0, (self._lean_share - s0) / (s1 - s0)))
+            fade *= min(1.0, max(0.0, (lean_share - s0) / (s1 - s0)))
         if fade > 0.0:
             gammas.append(self.gamma - fade)
         return np.array([(b, g) for g in gammas for b in betas], dtype=float)

@@ -357,11 +357,10 @@ def test_gains_are_not_lowered_while_the_robot_leans():
 def test_the_stabilising_gravity_hypothesis_fades_out_as_gravity_is_fitted():
     lrn = make_learner("rs-tsmc")
     assert isinstance(lrn, RsTsmcLearner)
-    lrn._lean_share = 0.5  # a window that leant (a pulse): the hypothesis is weighed in fully
     gammas = []
     for g in (0.0, 0.5, 1.0, 4.0):
         lrn.gamma = g
-        h = lrn._hypotheses()
+        h = lrn._hypotheses(0.5)  # a window that leant (a pulse): weighed in fully
         assert sorted(set(h[:, 0])) == pytest.approx([-0.15, 0.0, 0.15])
         gammas.append(sorted(set(h[:, 1])))
     assert gammas == [[-8.0, 0.0], [-3.5, 0.5], [1.0], [4.0]]
@@ -372,12 +371,11 @@ def test_the_stabilising_gravity_hypothesis_is_weighed_in_only_where_the_robot_l
     assert isinstance(lrn, RsTsmcLearner)
     gammas = []
     for share in (0.0, 0.1, 0.15, 0.2, 0.6):  # spread_lean (0.1, 0.2)
-        lrn._lean_share = share
-        gammas.append(sorted(set(lrn._hypotheses()[:, 1].round(9))))
+        gammas.append(sorted(set(lrn._hypotheses(share)[:, 1].round(9))))
     assert gammas == [[0.0], [0.0], [-4.0, 0.0], [-8.0, 0.0], [-8.0, 0.0]]
     always = make_learner("rs-tsmc", LearnerConfig(spread_lean=(0.0, 0.0)))
     assert isinstance(always, RsTsmcLearner)
-    assert sorted(set(always._hypotheses()[:, 1])) == [-8.0, 0.0]
+    assert sorted(set(always._hypotheses(0.0)[:, 1])) == [-8.0, 0.0]
 
 
 def test_the_safety_floor_rises_to_the_top_of_K_near_a_fall():
