@@ -20,16 +20,20 @@ iteration -- but changes what the critic and the actor are:
   (:meth:`RsTsmcLearner._hypotheses`). For reporting, the paper's
   critic W_c^T phi(X) (eq. 20) is also fitted to the same data by the integral Bellman equation.
 * Actor: kappa = [k, k] with k = lo + (hi - lo) clip((e - e0) / (e1 - e0), 0, 1), a monotone
-  schedule on the envelope e of |s| (low gains while |s| is small, higher when it grows): the
-  state-dependent correction that the reproduction notes found to pay. theta = (lo, hi, e0, e1)
+  schedule on the envelope e of |s|: the state-dependent correction that the reproduction notes
+  found to pay. The gains may rise as |s| grows (lo < hi) or, with ``falling``, fall (lo > hi):
+  the best fixed schedule on the paper plant's case 1 holds the highest gains near the sliding
+  surface and the lowest once |s| grows (docs/learner.md, round 4). theta = (lo, hi, e0, e1)
   ranges over a grid inside K, so every output is in K by construction.
 * Improvement: every ``refit_period`` seconds each candidate is scored by its worst relative
   regret (replayed V_c over the best candidate's) over the last ``memory`` evaluations; the
   best becomes the policy if it beats the current one by ``switch_margin`` (hysteresis); while
   the robot leans beyond ``lean_x1`` no candidate may lower the current correction.
-* Safety floor: kappa_i >= f(|x1|), rising from kappa_min to 0 over ``safety_x1``: the gains are
-  never lowered while the robot is far from upright, a shrinking of K that keeps the finite-time
-  reaching of Assumption 2 where the reproduction found K alone does not (case 2's pulses).
+* Safety floor: kappa_i >= f(|x1|), rising from kappa_min to 0 over ``safety_x1`` and on to the
+  top of K over ``rescue_x1`` (:meth:`RsTsmcLearner.floor_points`), and raised by the lean
+  guard: the gains are never lowered while the robot is far from upright, a shrinking of K that
+  keeps the finite-time reaching of Assumption 2 where the reproduction found K alone does not
+  (case 2's pulses).
 """
 
 from __future__ import annotations
@@ -437,7 +441,7 @@ class RsTsmcLearner(LearnerBase):
         same = np.flatnonzero(np.all(cand == self.theta[None, :], axis=1))
         current = float(score[same[0]]) if same.size else float(regret[-1])
         # Robustness prior for ties (a window without large |s| says nothing about hi): prefer
-        # the candidate whose gains rise more when |s| grows.
+        # the candidate with the higher gains at large |s|.
         tie = score * (1.0 + 1e-3 * (self.bounds.k_max[0] - cand[:, 1]) + 1e-4 * cand[:, 2])
         # No lowering mid-lean: while the robot leans beyond lean_x1, only a candidate that
         # gives at least the current correction at the current envelope may take over. A
