@@ -35,8 +35,12 @@ class LearnerConfig:
     memory: int = 3  # adp: a candidate scores its worst regret over this many evaluations
     gravity_fit: float = 2.5  # adp: s, moving average of the gravity-mismatch fit (0: off)
     lean_x1: float = 0.1  # rad: |x1| beyond which a sample counts as leaning
-    lean_fraction: tuple[float, float] = (0.3, 0.7)  # adp: share of the window leaning one way
+    lean_fraction: tuple[float, float] = (0.3, 0.7)  # adp: share of the window leaning
     # over which the gravity fit is weighed in from 0 to 1
+    lean_both_sides: bool = True  # adp: that share counts leans on both sides (False: the
+    # larger one-sided share, as before round 5)
+    lean_calm: float = 1.0  # adp: s, a policy iteration may lower the correction only if
+    # |x1| stayed within lean_x1 over this long before the tick (0: at the tick only)
     gravity_shrink: float = 1e-3  # adp: rad^2, ridge that shrinks the gravity fit towards 0
     gravity_max: float = 15.0  # adp: 1/s^2, the largest gravity mismatch the fit may return
     gain_spread: float = 0.15  # adp: input-gain hypotheses b - 1 in {-x, 0, +x} (0: off)
@@ -102,6 +106,7 @@ class LearnerConfig:
             "gravity_spread",
             "rescue_x1",
             "lean_guard_tau",
+            "lean_calm",
         ):
             v = getattr(self, name)
             if not (math.isfinite(v) and v >= 0):

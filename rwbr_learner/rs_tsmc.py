@@ -28,7 +28,8 @@ iteration -- but changes what the critic and the actor are:
 * Improvement: every ``refit_period`` seconds each candidate is scored by its worst relative
   regret (replayed V_c over the best candidate's) over the last ``memory`` evaluations; the
   best becomes the policy if it beats the current one by ``switch_margin`` (hysteresis); while
-  the robot leans beyond ``lean_x1`` no candidate may lower the current correction.
+  the robot leans beyond ``lean_x1``, or did in the last ``lean_calm`` seconds, no candidate may
+  lower the current correction.
 * Safety floor: kappa_i >= f(|x1|), rising from kappa_min to 0 over ``safety_x1`` and on to the
   top of K over ``rescue_x1`` (:meth:`RsTsmcLearner.floor_points`), and raised by the lean
   guard: the gains are never lowered while the robot is far from upright, a shrinking of K that
@@ -65,6 +66,7 @@ def fit_gravity(
     lean_fraction: tuple[float, float],
     shrink: float,
     gamma_max: float,
+    both_sides: bool = True,
 ) -> float:
     """The gravity mismatch gamma of d* = gamma sin(x1) + ... that a lean of the robot shows.
 
@@ -74,12 +76,18 @@ def fit_gravity(
     to 0 when the robot hardly leant). In closed loop the averaged d* is minus the averaged
     input, so the fit measures the static stiffness the controller needed at the lean: the
     largest destabilising gravity the data cannot rule out, which is how the replay uses it.
-    It counts only in proportion to how one-sided the lean was: 0 below the share
-    ``lean_fraction[0]`` of samples beyond ``lean_x1`` on one side, fully above
-    ``lean_fraction[1]``. Clipped to [0, gamma_max] (a stabilising mismatch is not relied on).
+    It counts only in proportion to how much the robot leant: 0 below the share
+    ``lean_fraction[0]`` of samples beyond ``lean_x1``, fully above ``lean_fraction[1]``;
+    ``both_sides`` counts the leans on both sides (since round 5: a low-gain policy on a plant
+    with more gravity than nominal leans one way, then the other, and a one-sided share missed
+    it), else the larger one-sided share. Clipped to [0, gamma_max] (a stabilising mismatch is
+    not relied on).
     """
     n = max(1, round(average / dt))
-    lean = max(float(np.mean(x1 > lean_x1)), float(np.mean(x1 < -lean_x1)))
+    if both_sides:
+        lean = float(np.mean(np.abs(x1) > lean_x1))
+    else:
+        lean = max(float(np.mean(x1 > lean_x1)), float(np.mean(x1 < -lean_x1)))
     f0, f1 = lean_fraction
     weight = min(1.0, max(0.0, (lean - f0) / (f1 - f0)))
     if len(d_star) <= n or weight == 0.0:
@@ -156,7 +164,7 @@ class RsTsmcLearner(LearnerBase):
         self.samples: deque[tuple[float, float, float, float, float]] = deque()
         self.env_hist: deque[tuple[float, float]] = deque()
         self.lean_ema = 0.0
-        self._tick_x1 = 0.0  # x1 at the last tick
+        self._tick_lean = 0.0  # max |x1| over the last lean_calm seconds at the last tick
         self._refit_data = np.zeros((0, 5))  # the window the pending iteration evaluates
         self.theta = np.array([0.0, 0.0, 0.6, 1.6])  # plain TSMC until the first iteration
         self.env = 0.0
@@ -195,7 +203,7 @@ class RsTsmcLearner(LearnerBase):
                 self.env_hist.popleft()
         else:
             x1 = 0.0
-        self._tick_x1 = x1
+        self._tick_lean = self._recent_lean()
         k = float(schedule_kappa(np.array(math.sqrt(self.env)), *self.theta))
         floor = self._safety_floor(x1, self.lean_ema)
         kappa = self.bounds.clamp((max(k, floor[0]), max(k, floor[1])))
@@ -252,6 +260,18 @@ class RsTsmcLearner(LearnerBase):
         self.gamma = gamma
 
     # --- internals ------------------------------------------------------------------------
+
+    def _recent_lean(self) -> float:
+        """The largest |x1| over the last ``lean_calm`` seconds of samples (the last sample's
+        with ``lean_calm`` 0): the no-lowering rule of :meth:`_select` reads it."""
+        out = 0.0
+        if self.samples:
+            t_end = self.samples[-1][0] - self.cfg.lean_calm
+            for smp in reversed(self.samples):
+                out = max(out, abs(smp[1]))
+                if smp[0] <= t_end:
+                    break
+        return out
 
     def _lean_alpha(self) -> float:
         """Weight of one learner tick in the running mean of x1 (0: the lean guard is off)."""
@@ -325,6 +345,7 @@ class RsTsmcLearner(LearnerBase):
                 c.lean_fraction,
                 c.gravity_shrink,
                 c.gravity_max,
+                c.lean_both_sides,
             )
             self.gamma = max(self.gamma, g)  # a plant parameter: once seen, kept
         hyps = self._hypotheses(float(np.mean(np.abs(x1) > self.cfg.lean_x1)))
@@ -443,15 +464,18 @@ class RsTsmcLearner(LearnerBase):
         # Robustness prior for ties (a window without large |s| says nothing about hi): prefer
         # the candidate with the higher gains at large |s|.
         tie = score * (1.0 + 1e-3 * (self.bounds.k_max[0] - cand[:, 1]) + 1e-4 * cand[:, 2])
-        # No lowering mid-lean: while the robot leans beyond lean_x1, only a candidate that
-        # gives at least the current correction at the current envelope may take over. A
-        # window that holds the onset of a lean (or of a pulse) cannot tell a lean that
-        # gravity deepens from one it eases, and lowering the gains then let high-gravity
-        # plants lean again (the relapses of issue 9); the gains are lowered in calm instead.
-        # (x1 of the last tick, not of the last sample: improve() may run before or after the
-        # next samples came in, and the choice must not depend on which; the envelope is the
-        # last tick's either way, as ticks update it after running improve())
-        if abs(self._tick_x1) > self.cfg.lean_x1:
+        # No lowering mid-lean: while the robot leans beyond lean_x1, or did within the last
+        # lean_calm seconds, only a candidate that gives at least the current correction at
+        # the current envelope may take over. A window that holds the onset of a lean (or of a
+        # pulse) cannot tell a lean that gravity deepens from one it eases, and lowering the
+        # gains then let high-gravity plants lean again (the relapses of issue 9); the gains
+        # are lowered in calm instead. lean_calm (round 5): a robot that passes upright at the
+        # tick while swinging back from a lean is not calm (a tick-only check let a plant with
+        # gamma 11 go to the lowest gains 4 s in, where they fall if held).
+        # (the last tick's, not the last sample's: improve() may run before or after the next
+        # samples came in, and the choice must not depend on which; the envelope is the last
+        # tick's either way, as ticks update it after running improve())
+        if self._tick_lean > self.cfg.lean_x1:
             e = np.array(math.sqrt(self.env))
             now = float(schedule_kappa(e, *self.theta))
             ks = schedule_kappa(e, cand[:, 0], cand[:, 1], cand[:, 2], cand[:, 3])

@@ -339,7 +339,7 @@ def _choose(lrn: RsTsmcLearner, x1: float) -> np.ndarray:
     """Theta after one selection whose replay favours the lowest constant gains."""
     lrn.theta = np.array([0.8, 0.8, 0.05, 0.3])
     lrn.regret_hist.clear()
-    lrn._tick_x1, lrn.env = x1, 0.0
+    lrn._tick_lean, lrn.env = abs(x1), 0.0
     regret = np.full(len(lrn.grid) + 1, 2.0)
     regret[np.flatnonzero(np.all(lrn.grid == [-0.8, -0.8, 0.05, 0.3], axis=1))] = 1.0
     lrn._select(regret, regret)

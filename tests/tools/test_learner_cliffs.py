@@ -52,6 +52,7 @@ SETTINGS = (
     "spread_lean",
     "lean_guard_tau",
     "lean_guard",
+    "lean_calm",
     "fall_angle",
 )
 VARIANTS = [(n, f) for n in SETTINGS for f in (0.75, 1.25)]
