@@ -26,6 +26,8 @@
       lean_fraction:
       - 0.3
       - 0.7
+      lean_both_sides: false
+      lean_calm: 1.0
       gravity_shrink: 0.001
       gravity_max: 15.0
       gain_spread: 0.15

@@ -37,8 +37,8 @@ class LearnerConfig:
     lean_x1: float = 0.1  # rad: |x1| beyond which a sample counts as leaning
     lean_fraction: tuple[float, float] = (0.3, 0.7)  # adp: share of the window leaning
     # over which the gravity fit is weighed in from 0 to 1
-    lean_both_sides: bool = True  # adp: that share counts leans on both sides (False: the
-    # larger one-sided share, as before round 5)
+    lean_both_sides: bool = False  # adp: that share counts leans on both sides (False: the
+    # larger one-sided share)
     lean_calm: float = 1.0  # adp: s, a policy iteration may lower the correction only if
     # |x1| stayed within lean_x1 over this long before the tick (0: at the tick only)
     gravity_shrink: float = 1e-3  # adp: rad^2, ridge that shrinks the gravity fit towards 0

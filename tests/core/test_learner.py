@@ -154,6 +154,8 @@ def test_bad_learner_settings_are_refused():
         LearnerConfig(window=-1.0)
     with pytest.raises(ValueError, match="lean_fraction"):
         LearnerConfig(lean_fraction=(0.7, 0.3))
+    with pytest.raises(ValueError, match="lean_calm"):
+        LearnerConfig(lean_calm=-1.0)
     with pytest.raises(ValueError, match="memory"):
         LearnerConfig(memory=0)
     with pytest.raises(ValueError, match="gravity_fit"):
@@ -352,6 +354,46 @@ def test_gains_are_not_lowered_while_the_robot_leans():
     assert _choose(lrn, 0.3).tolist() == [0.8, 0.8, 0.05, 0.3]  # leaning: kept
     assert _choose(lrn, -0.3).tolist() == [0.8, 0.8, 0.05, 0.3]
     assert _choose(lrn, 0.02).tolist() == [-0.8, -0.8, 0.05, 0.3]  # upright: lowered
+
+
+def _choose_after(lrn: RsTsmcLearner, lean_until: float) -> np.ndarray:
+    """Theta after a selection at t = 2 s that favours the lowest gains, the robot having
+    leant at x1 = 0.2 until ``lean_until`` and been upright since."""
+    lrn.last_slot = math.inf  # no policy iteration of its own
+    for k in range(101):
+        t = 0.02 * k
+        lrn.observe(ControlSample(t, 0.2 if t < lean_until else 0.0, *(0.0,) * 7))
+        if k % 2 == 0:
+            lrn.tick(t)
+    lrn.theta = np.array([0.8, 0.8, 0.05, 0.3])
+    lrn.regret_hist.clear()
+    regret = np.full(len(lrn.grid) + 1, 2.0)
+    regret[np.flatnonzero(np.all(lrn.grid == [-0.8, -0.8, 0.05, 0.3], axis=1))] = 1.0
+    lrn._select(regret, regret)
+    return lrn.theta
+
+
+def test_gains_are_not_lowered_within_lean_calm_of_a_lean():
+    # upright at the tick, but it leant 0.5 s before: not calm yet (lean_calm 1 s)
+    lrn = make_learner("rs-tsmc")
+    assert isinstance(lrn, RsTsmcLearner)
+    assert _choose_after(lrn, 1.5).tolist() == [0.8, 0.8, 0.05, 0.3]
+    lrn = make_learner("rs-tsmc")
+    assert _choose_after(lrn, 0.5).tolist() == [-0.8, -0.8, 0.05, 0.3]  # 1.5 s of calm
+    # lean_calm 0: only the tick's x1 counts, as before round 5
+    lrn = make_learner("rs-tsmc", LearnerConfig(lean_calm=0.0))
+    assert _choose_after(lrn, 1.5).tolist() == [-0.8, -0.8, 0.05, 0.3]
+
+
+def test_gravity_fit_counts_leans_on_both_sides_if_asked():
+    e = _exogenous(500)
+    t = DT * np.arange(500)
+    lean = np.where(t < 5.0, -0.3, 0.3) + 0.05 * np.sin(2.0 * t)
+    args = (6.0 * np.sin(lean) + e, lean, DT, 2.0, 0.1, (0.3, 0.7), 1e-3, 15.0)
+    one_sided = fit_gravity(*args)  # half the window on each side: weighed in by 1/2
+    both = fit_gravity(*args, both_sides=True)
+    assert both == pytest.approx(6.0, rel=0.15)
+    assert one_sided == pytest.approx(both / 2.0, rel=0.05)
 
 
 def test_the_stabilising_gravity_hypothesis_fades_out_as_gravity_is_fitted():
