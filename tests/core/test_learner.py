@@ -337,15 +337,21 @@ def test_a_deferred_policy_iteration_gives_what_an_immediate_one_gives():
     assert len({k for k, _ in outs[0]}) > 3  # it learned something on the way
 
 
-def _choose(lrn: RsTsmcLearner, x1: float) -> np.ndarray:
-    """Theta after one selection whose replay favours the lowest constant gains."""
+def _select_lowest(lrn: RsTsmcLearner) -> np.ndarray:
+    """Theta after one selection, from the highest constant gains, whose replay favours the
+    lowest constant gains."""
     lrn.theta = np.array([0.8, 0.8, 0.05, 0.3])
     lrn.regret_hist.clear()
-    lrn._tick_lean, lrn.env = abs(x1), 0.0
     regret = np.full(len(lrn.grid) + 1, 2.0)
     regret[np.flatnonzero(np.all(lrn.grid == [-0.8, -0.8, 0.05, 0.3], axis=1))] = 1.0
     lrn._select(regret, regret)
     return lrn.theta
+
+
+def _choose(lrn: RsTsmcLearner, x1: float) -> np.ndarray:
+    """:func:`_select_lowest` with the robot at roll x1 at the tick."""
+    lrn._tick_lean, lrn.env = abs(x1), 0.0
+    return _select_lowest(lrn)
 
 
 def test_gains_are_not_lowered_while_the_robot_leans():
@@ -365,12 +371,7 @@ def _choose_after(lrn: RsTsmcLearner, lean_until: float) -> np.ndarray:
         lrn.observe(ControlSample(t, 0.2 if t < lean_until else 0.0, *(0.0,) * 7))
         if k % 2 == 0:
             lrn.tick(t)
-    lrn.theta = np.array([0.8, 0.8, 0.05, 0.3])
-    lrn.regret_hist.clear()
-    regret = np.full(len(lrn.grid) + 1, 2.0)
-    regret[np.flatnonzero(np.all(lrn.grid == [-0.8, -0.8, 0.05, 0.3], axis=1))] = 1.0
-    lrn._select(regret, regret)
-    return lrn.theta
+    return _select_lowest(lrn)
 
 
 def test_gains_are_not_lowered_within_lean_calm_of_a_lean():
