@@ -26,14 +26,14 @@
       lean_fraction:
       - 0.3
       - 0.7
-      lean_both_sides: false
+      lean_both_sides: true
       lean_calm: 1.0
       gravity_shrink: 0.001
       gravity_max: 15.0
       gain_spread: 0.15
       gain_worst: false
       gravity_spread: 8.0
-      gravity_fade: 1.0
+      gravity_fade: 2.0
       spread_lean:
       - 0.1
       - 0.2

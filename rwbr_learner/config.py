@@ -37,7 +37,7 @@ class LearnerConfig:
     lean_x1: float = 0.1  # rad: |x1| beyond which a sample counts as leaning
     lean_fraction: tuple[float, float] = (0.3, 0.7)  # adp: share of the window leaning
     # over which the gravity fit is weighed in from 0 to 1
-    lean_both_sides: bool = False  # adp: that share counts leans on both sides (False: the
+    lean_both_sides: bool = True  # adp: that share counts leans on both sides (False: the
     # larger one-sided share)
     lean_calm: float = 1.0  # adp: s, a policy iteration may lower the correction only if
     # |x1| stayed within lean_x1 over this long before the tick (0: at the tick only)
@@ -47,7 +47,8 @@ class LearnerConfig:
     gain_worst: bool = False  # adp: combine the hypotheses' regrets by max (else by mean)
     gravity_spread: float = 8.0  # adp: 1/s^2, the stabilising gravity mismatch hypothesis
     # replayed while the fit reads no destabilising one, fading out by gravity_fade (0: off)
-    gravity_fade: float = 1.0  # adp: 1/s^2, fitted gravity at which that hypothesis is gone
+    gravity_fade: float = 2.0  # adp: 1/s^2, fitted gravity at which that hypothesis is gone
+    # (1 before round 5: the two-sided lean gate reads small gravity more often)
     spread_lean: tuple[float, float] = (0.1, 0.2)  # adp: share of the window beyond lean_x1
     # (either side) over which that hypothesis is weighed in from 0 to 1 ((0, 0): always)
     falling: bool = True  # adp: the actor's schedules may also lower the gains as |s| grows

@@ -78,9 +78,9 @@ def fit_gravity(
     largest destabilising gravity the data cannot rule out, which is how the replay uses it.
     It counts only in proportion to how much the robot leant: 0 below the share
     ``lean_fraction[0]`` of samples beyond ``lean_x1``, fully above ``lean_fraction[1]``;
-    the larger one-sided share, or with ``both_sides`` (an option, round 5) the leans on both
-    sides: a low-gain policy on a plant with more gravity than nominal can lean one way, then
-    the other, which a one-sided share misses (docs/learner.md). Clipped to [0, gamma_max]
+    the larger one-sided share, or with ``both_sides`` (the learner's ``lean_both_sides``, on
+    since round 5) the leans on both sides: a low-gain policy on a plant with more gravity than
+    nominal can lean one way, then the other, which a one-sided share misses (docs/learner.md). Clipped to [0, gamma_max]
     (a stabilising mismatch is not relied on).
     """
     n = max(1, round(average / dt))

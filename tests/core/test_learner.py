@@ -401,12 +401,13 @@ def test_the_stabilising_gravity_hypothesis_fades_out_as_gravity_is_fitted():
     lrn = make_learner("rs-tsmc")
     assert isinstance(lrn, RsTsmcLearner)
     gammas = []
-    for g in (0.0, 0.5, 1.0, 4.0):
+    for g in (0.0, 0.5, 1.0, 2.0, 4.0):
         lrn.gamma = g
         h = lrn._hypotheses(0.5)  # a window that leant (a pulse): weighed in fully
         assert sorted(set(h[:, 0])) == pytest.approx([-0.15, 0.0, 0.15])
         gammas.append(sorted(set(h[:, 1])))
-    assert gammas == [[-8.0, 0.0], [-3.5, 0.5], [1.0], [4.0]]
+    # gravity_spread 8, gravity_fade 2: gamma - 8 (1 - gamma / 2), gone from gamma = 2 on
+    assert gammas == [[-8.0, 0.0], [-5.5, 0.5], [-3.0, 1.0], [2.0], [4.0]]
 
 
 def test_the_stabilising_gravity_hypothesis_is_weighed_in_only_where_the_robot_leant():
