@@ -80,8 +80,8 @@ def fit_gravity(
     ``lean_fraction[0]`` of samples beyond ``lean_x1``, fully above ``lean_fraction[1]``;
     the larger one-sided share, or with ``both_sides`` (the learner's ``lean_both_sides``, on
     since round 5) the leans on both sides: a low-gain policy on a plant with more gravity than
-    nominal can lean one way, then the other, which a one-sided share misses (docs/learner.md). Clipped to [0, gamma_max]
-    (a stabilising mismatch is not relied on).
+    nominal can lean one way, then the other, which a one-sided share misses (docs/learner.md).
+    Clipped to [0, gamma_max] (a stabilising mismatch is not relied on).
     """
     n = max(1, round(average / dt))
     if both_sides:
