@@ -100,6 +100,29 @@ def fit_gravity(
     return min(gamma_max, max(0.0, weight * g))
 
 
+def push_step(t: np.ndarray, x2: np.ndarray, u: np.ndarray, span: float) -> float:
+    """The step of the mean lumped disturbance d* (eq. 4) from the window of ``span`` seconds
+    before the last one to the last one, from samples (t, x2, applied u) ending at the last
+    sample: a push (case 2's pulses) steps d* by its size within a few samples, while gravity
+    and case 1's disturbance move a mean over ``span`` slowly. 0 with less than two windows of
+    data. The mean over a window is exact under eq. 4 with u held over each period:
+    (x2_end - x2_start) / T - (sum of u_k dt_k) / T."""
+    if len(t) < 3 or t[-1] - t[0] < 2.0 * span:
+        return 0.0
+    dt = np.diff(t)
+
+    def mean_d(i0: int, i1: int) -> float:
+        span_t = t[i1] - t[i0]
+        if i1 - i0 < 1 or not span_t > 0.0:
+            return 0.0
+        return float((x2[i1] - x2[i0]) / span_t - np.dot(u[i0:i1], dt[i0:i1]) / span_t)
+
+    n = len(t) - 1
+    mid = int(np.searchsorted(t, t[-1] - span, side="right")) - 1
+    first = int(np.searchsorted(t, t[-1] - 2.0 * span, side="right")) - 1
+    return mean_d(mid, n) - mean_d(max(first, 0), mid)
+
+
 def with_tail(per_step: np.ndarray, n_tail: int, m: int) -> np.ndarray:
     """A recorded per-step sequence continued for ``n_tail`` steps at the mean of its last
     ``m`` values (the replay's tail, see :meth:`RsTsmcLearner._iterate`)."""
@@ -164,6 +187,7 @@ class RsTsmcLearner(LearnerBase):
         self.samples: deque[tuple[float, float, float, float, float]] = deque()
         self.env_hist: deque[tuple[float, float]] = deque()
         self.lean_ema = 0.0
+        self.push_until = -math.inf  # the lean guard is off until then (a push, guard_push)
         self._tick_lean = 0.0  # max |x1| over the last lean_calm seconds at the last tick
         self._refit_data = np.zeros((0, 5))  # the window the pending iteration evaluates
         self.theta = np.array([0.0, 0.0, 0.6, 1.6])  # plain TSMC until the first iteration
@@ -205,7 +229,8 @@ class RsTsmcLearner(LearnerBase):
             x1 = 0.0
         self._tick_lean = self._recent_lean()
         k = float(schedule_kappa(np.array(math.sqrt(self.env)), *self.theta))
-        floor = self._safety_floor(x1, self.lean_ema)
+        pushed = self._pushed(t)
+        floor = self._safety_floor(x1, 0.0 if pushed else self.lean_ema)
         kappa = self.bounds.clamp((max(k, floor[0]), max(k, floor[1])))
         data_span = (self.samples[-1][0] - self.samples[0][0]) if self.samples else 0.0
         # Policy iterations on the grid of multiples of refit_period (the first once warmup
@@ -272,6 +297,28 @@ class RsTsmcLearner(LearnerBase):
                 if smp[0] <= t_end:
                     break
         return out
+
+    def _pushed(self, t: float) -> bool:
+        """True while the lean guard is off after a push: a step of the mean d* larger than
+        ``guard_push`` (:func:`push_step`) within the last ``guard_push_hold`` seconds.
+
+        The guard (round 2) is for a plant with more gravity than nominal that leans slowly
+        under low gains; in case 2's pulses it raised the gains for the whole lean, which on
+        the plants whose gravity is weaker than nominal (there the lowest gains are the best
+        in the pulses too) cost 5-10 % per pulse (docs/learner.md, round 6). A push is told
+        from gravity by how fast d* steps; near a fall the |x1| floor still raises the gains."""
+        c = self.cfg
+        if c.guard_push > 0.0 and self.samples:
+            t_from = self.samples[-1][0] - 2.0 * c.guard_push_s - 1e-9
+            recent = []
+            for smp in reversed(self.samples):
+                recent.append(smp)
+                if smp[0] < t_from:
+                    break
+            arr = np.array(recent[::-1])
+            if abs(push_step(arr[:, 0], arr[:, 2], arr[:, 4], c.guard_push_s)) > c.guard_push:
+                self.push_until = t + c.guard_push_hold
+        return t < self.push_until
 
     def _lean_alpha(self) -> float:
         """Weight of one learner tick in the running mean of x1 (0: the lean guard is off)."""
@@ -542,4 +589,5 @@ class RsTsmcLearner(LearnerBase):
             "replay_cost": self.last_cost,
             "improvement": self.improvement,
             "gravity": self.gamma,
+            "guard_pushed": float(self.push_until > t),
         }

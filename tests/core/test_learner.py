@@ -16,7 +16,7 @@ from rwbr_learner.config import LearnerConfig
 from rwbr_learner.disturbance_replay import ReplayRun
 from rwbr_learner.factory import make_learner
 from rwbr_learner.radp import RadpActorCritic
-from rwbr_learner.rs_tsmc import RsTsmcLearner, fit_gravity
+from rwbr_learner.rs_tsmc import RsTsmcLearner, fit_gravity, push_step
 from rwbr_tools.episode import EpisodeConfig, run_episode
 
 SQRT3 = math.sqrt(3.0)
@@ -166,6 +166,11 @@ def test_bad_learner_settings_are_refused():
         LearnerConfig(lean_guard=(0.3, 0.1))
     with pytest.raises(ValueError, match="lean_guard_tau"):
         LearnerConfig(lean_guard_tau=math.inf)
+    with pytest.raises(ValueError, match="guard_push_s"):
+        LearnerConfig(guard_push_s=0.0)
+    for name in ("guard_push", "guard_push_hold"):
+        with pytest.raises(ValueError, match=name):
+            LearnerConfig(**{name: -1.0})
     with pytest.raises(ValueError, match="gravity_spread"):
         LearnerConfig(gravity_spread=-1.0)
     with pytest.raises(ValueError, match="gravity_fade"):
@@ -264,6 +269,47 @@ def test_lean_guard_raises_the_floor_on_a_held_lean_only():
     assert max(_held_lean(make_learner("rs-tsmc"), 0.1, 3.0)) == pytest.approx(-0.8)
     off = make_learner("rs-tsmc", LearnerConfig(lean_guard_tau=0.0))
     assert max(_held_lean(off, 0.3, 3.0)) == pytest.approx(-0.8)
+
+
+def test_push_step_reads_a_step_of_the_mean_disturbance():
+    # x2' = u + d* (eq. 4) with u held per period: d* steps from 0.5 to 6.5 at 2 s
+    t = DT * np.arange(151)
+    u = np.sin(3.0 * t)
+    d = np.where(t < 2.0, 0.5, 6.5)
+    x2 = np.concatenate(([0.0], np.cumsum(DT * (u[:-1] + d[:-1]))))
+    assert push_step(t[:126], x2[:126], u[:126], 0.5) == pytest.approx(6.0, abs=1e-9)
+    steady = np.concatenate(([0.0], np.cumsum(DT * (u[:-1] + 6.5))))
+    assert push_step(t, steady, u, 0.5) == pytest.approx(0.0, abs=1e-9)
+    smooth = np.concatenate(([0.0], np.cumsum(DT * (u[:-1] + _exogenous(151)[:-1]))))
+    assert abs(push_step(t, smooth, u, 0.5)) < 1.0  # case 1's kind of disturbance: no push
+    assert push_step(t[:40], x2[:40], u[:40], 0.5) == 0.0  # less than two windows of data
+
+
+def _pushed_lean(lrn, push_at: float, seconds: float) -> tuple[tuple[float, float], float]:
+    """A robot held at roll 0.3 rad with the lowest gains while d* steps by 6 1/s^2 at
+    ``push_at``: the last kappa and whether the guard was off at the end."""
+    lrn.theta = np.array([-0.8, -0.8, 0.6, 1.6])
+    lrn.last_slot = math.inf
+    out, x2 = (0.0, 0.0), 0.0
+    for k in range(round(seconds / 0.04)):
+        t = 0.04 * k
+        lrn.observe(ControlSample(t, 0.3, x2, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0))
+        res = lrn.tick(t)
+        out = res.kappa
+        x2 += 0.04 * (6.0 if t >= push_at else 0.0)
+    return out, res.telemetry["guard_pushed"]
+
+
+def test_lean_guard_is_off_for_guard_push_hold_after_a_push():
+    # pushed at 1.5 s: the lean is the push's, and the guard stays off until 5.5 s
+    kappa, pushed = _pushed_lean(make_learner("rs-tsmc"), 1.5, 3.0)
+    assert kappa == pytest.approx((-0.8, -0.8)) and pushed == 1.0
+    # the push lasts (d* stays 6 above its start): no new step, the guard is back after 4 s
+    kappa, pushed = _pushed_lean(make_learner("rs-tsmc"), 1.5, 7.5)
+    assert kappa == pytest.approx((0.0, 0.0), abs=1e-6) and pushed == 0.0
+    # guard_push 0: never off
+    never = make_learner("rs-tsmc", LearnerConfig(guard_push=0.0))
+    assert _pushed_lean(never, 1.5, 3.0)[0] == pytest.approx((0.0, 0.0), abs=1e-6)
 
 
 def test_input_gain_hypotheses_replay_the_recorded_policy_exactly():
@@ -425,9 +471,10 @@ def test_the_stabilising_gravity_hypothesis_is_weighed_in_only_where_the_robot_l
 def test_the_safety_floor_rises_to_the_top_of_K_near_a_fall():
     lrn = make_learner("rs-tsmc")
     assert isinstance(lrn, RsTsmcLearner)
-    # (|x1|, kappa): kappa_min up to 0.35 rad, 0 (plain TSMC) at 0.55, the top of K at 0.75
-    assert lrn.floor_points() == ((0.35, 0.55, 0.75), (-0.8, 0.0, 0.8))
-    floor = [lrn._safety_floor(x)[0] for x in (0.2, 0.45, 0.55, 0.65, -0.75, 1.0)]
+    # (|x1|, kappa): kappa_min up to 0.5 rad, 0 (plain TSMC) at 0.7, the top of K at 0.9
+    xs, ks = lrn.floor_points()
+    assert xs == pytest.approx((0.5, 0.7, 0.9)) and ks == pytest.approx((-0.8, 0.0, 0.8))
+    floor = [lrn._safety_floor(x)[0] for x in (0.2, 0.6, 0.7, 0.8, -0.9, 1.0)]
     assert floor == pytest.approx([-0.8, -0.4, 0.0, 0.4, 0.8, 0.8])
     off = make_learner("rs-tsmc", LearnerConfig(rescue_x1=0.0))
     assert isinstance(off, RsTsmcLearner)

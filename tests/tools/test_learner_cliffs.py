@@ -53,6 +53,9 @@ SETTINGS = (
     "lean_guard_tau",
     "lean_guard",
     "lean_calm",
+    "guard_push",
+    "guard_push_s",
+    "guard_push_hold",
     "fall_angle",
 )
 VARIANTS = [(n, f) for n in SETTINGS for f in (0.75, 1.25)]
