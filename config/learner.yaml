@@ -16,8 +16,8 @@
       eval_chunks: 4
       switch_margin: 0.01
       safety_x1:
-      - 0.5
-      - 0.7
+      - 0.35
+      - 0.55
       safety_kappa: 0.0
       rescue_x1: 0.2
       memory: 3
@@ -46,6 +46,7 @@
       guard_push: 3.0
       guard_push_s: 0.5
       guard_push_hold: 4.0
+      push_floor: 0.15
       fall_angle: 1.0471975511965976
       ridge: 0.001
       max_weight_norm: 1000.0

@@ -28,8 +28,7 @@ class LearnerConfig:
     env_tau: float = 0.2  # s: time constant of the |s| envelope the adp actor schedules on
     eval_chunks: int = 4  # adp: learner ticks one policy evaluation is spread over
     switch_margin: float = 0.01  # adp: switch policy only if it is this much (relative) better
-    safety_x1: tuple[float, float] = (0.5, 0.7)  # rad: kappa floor rises to 0 over this |x1|
-    # ((0.35, 0.55) before round 6: it raised the gains in case 2's pulses where gravity helps)
+    safety_x1: tuple[float, float] = (0.35, 0.55)  # rad: kappa floor rises to 0 over this |x1|
     safety_kappa: float = 0.0  # adp: the kappa floor's value at safety_x1[1]
     rescue_x1: float = 0.2  # adp: rad, beyond safety_x1[1] the floor rises on to the top of K
     # over this much more |x1| (0: it stays at safety_kappa)
@@ -62,6 +61,7 @@ class LearnerConfig:
     # after it (a push, not gravity, leans the robot; 0: never off)
     guard_push_s: float = 0.5  # adp: s, each of the two windows of that step
     guard_push_hold: float = 4.0  # adp: s, the lean guard stays off this long after a push
+    push_floor: float = 0.15  # adp: rad, and the |x1| floor's points move out by this much
     fall_angle: float = 1.0471975511965976  # rad: replayed |x1| past this costs infinity
     ridge: float = 1e-3  # Tikhonov regularisation of every least-squares fit
     max_weight_norm: float = 1e3  # weights are scaled back to this norm (boundedness)
@@ -117,6 +117,7 @@ class LearnerConfig:
             "lean_calm",
             "guard_push",
             "guard_push_hold",
+            "push_floor",
         ):
             v = getattr(self, name)
             if not (math.isfinite(v) and v >= 0):

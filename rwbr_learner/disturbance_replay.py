@@ -42,7 +42,8 @@ def schedule_kappa(
 class ReplayRun:
     """A replay of ``d_star`` for every candidate (rows of ``theta`` = [lo, hi, e0, e1]) that can
     be advanced in pieces (:meth:`advance`), so a real-time learner can spread it over ticks.
-    ``floor`` replays the learner's safety floor on kappa as a function of |x1|.
+    ``floor`` replays the learner's safety floor on kappa as a function of |x1| (its |x1|
+    points moved out by ``floor_shift[k]`` at step k, if given).
 
     The kappa of a candidate is recomputed every ``every`` control periods (the learner's rate)
     from the replayed |s| envelope and applied from the next period on, as in the real loop. A
@@ -66,6 +67,7 @@ class ReplayRun:
         floor: tuple[tuple[float, ...], tuple[float, ...]] | None = None,
         model: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None = None,
         hold: tuple[float, np.ndarray] | None = None,
+        floor_shift: np.ndarray | None = None,
     ) -> None:
         #: the gravity drift within a held period (coefficient, recorded cos(x1) x2 per step):
         #: the replay adds coefficient (cos(x1) x2 - recorded) to the recorded d*
@@ -85,6 +87,9 @@ class ReplayRun:
         #: the learner's safety floor on kappa, piecewise linear in |x1| through the points
         #: (|x1| values, kappa values), replayed as applied
         self.floor = floor
+        #: per step, how far out the floor's |x1| points were moved then (a push, see
+        #: RsTsmcLearner._pushed); None: not moved
+        self.floor_shift = None if floor_shift is None else list(floor_shift)
         self.theta = theta
         self.d = d_star.tolist()
         self.dt, self.every, self.gains = dt, every, gains
@@ -136,7 +141,8 @@ class ReplayRun:
                 env = (1.0 - ea) * env + ea * s * s
                 pending = schedule_kappa(sqrt(env), lo, hi, e0, e1)
                 if self.floor is not None:
-                    pending = maximum(pending, np.interp(ax1, *self.floor))
+                    shift = 0.0 if self.floor_shift is None else self.floor_shift[k]
+                    pending = maximum(pending, np.interp(ax1 - shift, *self.floor))
             if model is None:
                 x2n = x2 + dt * (u + d[k])
             else:

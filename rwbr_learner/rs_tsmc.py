@@ -34,7 +34,9 @@ iteration -- but changes what the critic and the actor are:
   top of K over ``rescue_x1`` (:meth:`RsTsmcLearner.floor_points`), and raised by the lean
   guard: the gains are never lowered while the robot is far from upright, a shrinking of K that
   keeps the finite-time reaching of Assumption 2 where the reproduction found K alone does not
-  (case 2's pulses).
+  (case 2's pulses). The lean guard is off for ``guard_push_hold`` seconds after a push (a step
+  of the mean d*, :func:`push_step`): a pushed lean is not gravity's, and raising the gains
+  through it cost the plants whose gravity helps (round 6, docs/learner.md).
 """
 
 from __future__ import annotations
@@ -188,6 +190,7 @@ class RsTsmcLearner(LearnerBase):
         self.env_hist: deque[tuple[float, float]] = deque()
         self.lean_ema = 0.0
         self.push_until = -math.inf  # the lean guard is off until then (a push, guard_push)
+        self.push_spans: deque[list[float]] = deque()  # [start, end] of those periods
         self._tick_lean = 0.0  # max |x1| over the last lean_calm seconds at the last tick
         self._refit_data = np.zeros((0, 5))  # the window the pending iteration evaluates
         self.theta = np.array([0.0, 0.0, 0.6, 1.6])  # plain TSMC until the first iteration
@@ -230,7 +233,10 @@ class RsTsmcLearner(LearnerBase):
         self._tick_lean = self._recent_lean()
         k = float(schedule_kappa(np.array(math.sqrt(self.env)), *self.theta))
         pushed = self._pushed(t)
-        floor = self._safety_floor(x1, 0.0 if pushed else self.lean_ema)
+        if pushed:  # a push's lean: no lean guard, and the |x1| floor starts later
+            floor = self._safety_floor(x1, 0.0, self.cfg.push_floor)
+        else:
+            floor = self._safety_floor(x1, self.lean_ema)
         kappa = self.bounds.clamp((max(k, floor[0]), max(k, floor[1])))
         data_span = (self.samples[-1][0] - self.samples[0][0]) if self.samples else 0.0
         # Policy iterations on the grid of multiples of refit_period (the first once warmup
@@ -317,7 +323,13 @@ class RsTsmcLearner(LearnerBase):
                     break
             arr = np.array(recent[::-1])
             if abs(push_step(arr[:, 0], arr[:, 2], arr[:, 4], c.guard_push_s)) > c.guard_push:
+                if t < self.push_until:
+                    self.push_spans[-1][1] = t + c.guard_push_hold
+                else:
+                    self.push_spans.append([t, t + c.guard_push_hold])
                 self.push_until = t + c.guard_push_hold
+            while self.push_spans and self.push_spans[0][1] < t - c.window - 1.0:
+                self.push_spans.popleft()
         return t < self.push_until
 
     def _lean_alpha(self) -> float:
@@ -325,9 +337,12 @@ class RsTsmcLearner(LearnerBase):
         tau = self.cfg.lean_guard_tau
         return min(1.0, self.dt / tau) if tau > 0.0 else 0.0
 
-    def _safety_floor(self, x1: float, lean: float = 0.0) -> tuple[float, float]:
-        """kappa_i >= this, from |x1| (:meth:`floor_points`) and the lean guard."""
-        floor = [float(np.interp(abs(x1), *self._floors[i])) for i in (0, 1)]
+    def _safety_floor(
+        self, x1: float, lean: float = 0.0, shift: float = 0.0
+    ) -> tuple[float, float]:
+        """kappa_i >= this, from |x1| (:meth:`floor_points`, its |x1| points moved out by
+        ``shift``) and the lean guard."""
+        floor = [float(np.interp(abs(x1) - shift, *self._floors[i])) for i in (0, 1)]
         if self._lean_alpha() > 0.0:  # lean guard: a one-sided mean of x1 raises the floor too
             g0, g1 = self.cfg.lean_guard
             held = min(abs(lean), abs(x1)) if lean * x1 > 0.0 else 0.0  # still leaning that way
@@ -403,6 +418,7 @@ class RsTsmcLearner(LearnerBase):
         gamma = np.repeat(hyps[:, 1], n_c)
         model = (beta, gamma, u_rec, s_rec) if hyps.any() else None  # None: d* as recorded
         hold = self._hold_term(x1, x2, dt_c, n_tail, m)
+        shift = self._floor_shift(t[:-1], n_tail)
         # The evaluation is spread over ``eval_chunks`` learner ticks (same data snapshot), so
         # that no single tick of the 25 Hz loop carries the whole replay.
         self._job = ReplayRun(
@@ -421,10 +437,24 @@ class RsTsmcLearner(LearnerBase):
             self._floors[2],
             model,
             hold,
+            shift,
         )
         self._job_steps = math.ceil(len(d_star) / self.cfg.eval_chunks)
         self._job_data = (t, x1, x2, u)
         self._advance_job()
+
+    def _floor_shift(self, t: np.ndarray, n_tail: int) -> np.ndarray | None:
+        """Per replayed step, how far out the live floor's |x1| points were then
+        (``push_floor`` within a push's period, :meth:`_pushed`), so that the replay applies
+        the floor as it was applied; None if no period falls in the window."""
+        if not self.push_spans or self.cfg.push_floor == 0.0:
+            return None
+        dt = float(np.median(np.diff(t))) if len(t) > 1 else 0.0
+        steps = np.concatenate((t, t[-1] + dt * np.arange(1, n_tail + 1)))  # the tail's too
+        on = np.zeros(len(steps), dtype=bool)
+        for start, end in self.push_spans:
+            on |= (steps >= start) & (steps < end)
+        return np.where(on, self.cfg.push_floor, 0.0) if on.any() else None
 
     def _betas(self) -> tuple[float, ...]:
         """The input-gain hypotheses beta = b - 1 (``gain_spread``)."""

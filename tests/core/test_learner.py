@@ -168,7 +168,7 @@ def test_bad_learner_settings_are_refused():
         LearnerConfig(lean_guard_tau=math.inf)
     with pytest.raises(ValueError, match="guard_push_s"):
         LearnerConfig(guard_push_s=0.0)
-    for name in ("guard_push", "guard_push_hold"):
+    for name in ("guard_push", "guard_push_hold", "push_floor"):
         with pytest.raises(ValueError, match=name):
             LearnerConfig(**{name: -1.0})
     with pytest.raises(ValueError, match="gravity_spread"):
@@ -285,15 +285,17 @@ def test_push_step_reads_a_step_of_the_mean_disturbance():
     assert push_step(t[:40], x2[:40], u[:40], 0.5) == 0.0  # less than two windows of data
 
 
-def _pushed_lean(lrn, push_at: float, seconds: float) -> tuple[tuple[float, float], float]:
-    """A robot held at roll 0.3 rad with the lowest gains while d* steps by 6 1/s^2 at
+def _pushed_lean(
+    lrn, push_at: float, seconds: float, x1: float = 0.3
+) -> tuple[tuple[float, float], float]:
+    """A robot held at roll x1 with the lowest gains while d* steps by 6 1/s^2 at
     ``push_at``: the last kappa and whether the guard was off at the end."""
     lrn.theta = np.array([-0.8, -0.8, 0.6, 1.6])
     lrn.last_slot = math.inf
     out, x2 = (0.0, 0.0), 0.0
     for k in range(round(seconds / 0.04)):
         t = 0.04 * k
-        lrn.observe(ControlSample(t, 0.3, x2, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0))
+        lrn.observe(ControlSample(t, x1, x2, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0))
         res = lrn.tick(t)
         out = res.kappa
         x2 += 0.04 * (6.0 if t >= push_at else 0.0)
@@ -310,6 +312,33 @@ def test_lean_guard_is_off_for_guard_push_hold_after_a_push():
     # guard_push 0: never off
     never = make_learner("rs-tsmc", LearnerConfig(guard_push=0.0))
     assert _pushed_lean(never, 1.5, 3.0)[0] == pytest.approx((0.0, 0.0), abs=1e-6)
+    # at 0.45 rad the |x1| floor is -0.4 (0.35-0.55 rad: -0.8 to 0); after a push its points
+    # move out by push_floor (0.15 rad), so it is -0.8 until the push's period ends
+    kappa, pushed = _pushed_lean(make_learner("rs-tsmc", LearnerConfig(lean_guard_tau=0.0)),
+                                 1.5, 3.0, 0.45)  # fmt: skip
+    assert kappa == pytest.approx((-0.8, -0.8)) and pushed == 1.0
+    kappa, _ = _pushed_lean(
+        make_learner("rs-tsmc", LearnerConfig(lean_guard_tau=0.0)), 9.0, 3.0, 0.45
+    )
+    assert kappa == pytest.approx((-0.4, -0.4))
+
+
+def test_the_replay_moves_the_floor_where_it_was_moved():
+    # the same data replayed with the floor's points moved out by 0.15 rad over its first half
+    # costs a low-gain candidate otherwise than unmoved, and moving it by 0 changes nothing
+    e = _exogenous(400) + np.where(np.arange(400) < 200, 8.0, 0.0)  # leans past 0.35 rad
+    x1, x2, u, _ = _closed_loop(-0.8, 0.0, e)
+    d_star = np.diff(x2) / DT - u[:-1]
+    theta = np.array([[-0.8, -0.8, 0.6, 1.6]])
+    floor = ((0.35, 0.55, 0.75), (-0.8, 0.0, 0.8))
+    args = (x1[0], x2[0], d_star, DT, 2, TsmcGains(), theta, 0.2, 0.0, (1.0, 1.0), 1.0, 1.2, floor)
+    costs = []
+    for shift in (None, np.zeros(len(d_star)), np.where(np.arange(len(d_star)) < 200, 0.15, 0.0)):
+        run = ReplayRun(*args, None, None, shift)
+        run.advance(len(d_star))
+        costs.append(float(run.costs()[0]))
+    assert np.max(np.abs(x1)) > 0.4
+    assert costs[1] == costs[0] and abs(costs[2] - costs[0]) > 1e-3 * costs[0]
 
 
 def test_input_gain_hypotheses_replay_the_recorded_policy_exactly():
@@ -471,10 +500,9 @@ def test_the_stabilising_gravity_hypothesis_is_weighed_in_only_where_the_robot_l
 def test_the_safety_floor_rises_to_the_top_of_K_near_a_fall():
     lrn = make_learner("rs-tsmc")
     assert isinstance(lrn, RsTsmcLearner)
-    # (|x1|, kappa): kappa_min up to 0.5 rad, 0 (plain TSMC) at 0.7, the top of K at 0.9
-    xs, ks = lrn.floor_points()
-    assert xs == pytest.approx((0.5, 0.7, 0.9)) and ks == pytest.approx((-0.8, 0.0, 0.8))
-    floor = [lrn._safety_floor(x)[0] for x in (0.2, 0.6, 0.7, 0.8, -0.9, 1.0)]
+    # (|x1|, kappa): kappa_min up to 0.35 rad, 0 (plain TSMC) at 0.55, the top of K at 0.75
+    assert lrn.floor_points() == ((0.35, 0.55, 0.75), (-0.8, 0.0, 0.8))
+    floor = [lrn._safety_floor(x)[0] for x in (0.2, 0.45, 0.55, 0.65, -0.75, 1.0)]
     assert floor == pytest.approx([-0.8, -0.4, 0.0, 0.4, 0.8, 0.8])
     off = make_learner("rs-tsmc", LearnerConfig(rescue_x1=0.0))
     assert isinstance(off, RsTsmcLearner)

@@ -56,6 +56,7 @@ SETTINGS = (
     "guard_push",
     "guard_push_s",
     "guard_push_hold",
+    "push_floor",
     "fall_angle",
 )
 VARIANTS = [(n, f) for n in SETTINGS for f in (0.75, 1.25)]
