@@ -189,8 +189,8 @@ class RsTsmcLearner(LearnerBase):
         self.samples: deque[tuple[float, float, float, float, float]] = deque()
         self.env_hist: deque[tuple[float, float]] = deque()
         self.lean_ema = 0.0
-        self.push_until = -math.inf  # the lean guard is off until then (a push, guard_push)
-        self.push_spans: deque[list[float]] = deque()  # [start, end] of those periods
+        #: [start, end] of the periods after a push (guard_push), the last one the latest
+        self.push_spans: deque[list[float]] = deque()
         self._tick_lean = 0.0  # max |x1| over the last lean_calm seconds at the last tick
         self._refit_data = np.zeros((0, 5))  # the window the pending iteration evaluates
         self.theta = np.array([0.0, 0.0, 0.6, 1.6])  # plain TSMC until the first iteration
@@ -323,14 +323,17 @@ class RsTsmcLearner(LearnerBase):
                     break
             arr = np.array(recent[::-1])
             if abs(push_step(arr[:, 0], arr[:, 2], arr[:, 4], c.guard_push_s)) > c.guard_push:
-                if t < self.push_until:
+                if t < self._push_end():
                     self.push_spans[-1][1] = t + c.guard_push_hold
                 else:
                     self.push_spans.append([t, t + c.guard_push_hold])
-                self.push_until = t + c.guard_push_hold
             while self.push_spans and self.push_spans[0][1] < t - c.window - 1.0:
                 self.push_spans.popleft()
-        return t < self.push_until
+        return t < self._push_end()
+
+    def _push_end(self) -> float:
+        """When the latest period after a push ends (-inf: none)."""
+        return self.push_spans[-1][1] if self.push_spans else -math.inf
 
     def _lean_alpha(self) -> float:
         """Weight of one learner tick in the running mean of x1 (0: the lean guard is off)."""
@@ -619,5 +622,5 @@ class RsTsmcLearner(LearnerBase):
             "replay_cost": self.last_cost,
             "improvement": self.improvement,
             "gravity": self.gamma,
-            "guard_pushed": float(self.push_until > t),
+            "guard_pushed": float(self._push_end() > t),
         }
