@@ -107,11 +107,14 @@ def push_step(t: np.ndarray, x2: np.ndarray, u: np.ndarray, span: float) -> floa
     before the last one to the last one, from samples (t, x2, applied u) ending at the last
     sample: a push (case 2's pulses) steps d* by its size within a few samples, while gravity
     and case 1's disturbance move a mean over ``span`` slowly. 0 with less than two windows of
-    data. The mean over a window is exact under eq. 4 with u held over each period:
+    data or with a gap in them (a stalled loop steps the reconstructed d* too). The mean over
+    a window is exact under eq. 4 with u held over each period:
     (x2_end - x2_start) / T - (sum of u_k dt_k) / T."""
     if len(t) < 3 or t[-1] - t[0] < 2.0 * span:
         return 0.0
     dt = np.diff(t)
+    if np.max(dt) > 3.0 * float(np.median(dt)):
+        return 0.0  # a gap (a stalled loop, lost samples) is not a push; the replay refuses it too
 
     def mean_d(i0: int, i1: int) -> float:
         span_t = t[i1] - t[i0]

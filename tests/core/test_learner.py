@@ -283,6 +283,8 @@ def test_push_step_reads_a_step_of_the_mean_disturbance():
     smooth = np.concatenate(([0.0], np.cumsum(DT * (u[:-1] + _exogenous(151)[:-1]))))
     assert abs(push_step(t, smooth, u, 0.5)) < 1.0  # case 1's kind of disturbance: no push
     assert push_step(t[:40], x2[:40], u[:40], 0.5) == 0.0  # less than two windows of data
+    gap = np.delete(np.arange(126), np.arange(90, 100))  # 0.2 s of samples missing
+    assert push_step(t[gap], x2[gap], u[gap], 0.5) == 0.0  # a stalled loop is not a push
 
 
 def _pushed_lean(
