@@ -305,19 +305,20 @@ def _pushed_lean(
 
 
 def test_lean_guard_is_off_for_guard_push_hold_after_a_push():
-    # pushed at 1.5 s: the lean is the push's, and the guard stays off until 5.5 s
-    kappa, pushed = _pushed_lean(make_learner("rs-tsmc"), 1.5, 3.0)
+    # guard_push 3 (an option, off by default): pushed at 1.5 s, the lean is the push's, and
+    # the guard stays off until 5.5 s
+    push = LearnerConfig(guard_push=3.0)
+    kappa, pushed = _pushed_lean(make_learner("rs-tsmc", push), 1.5, 3.0)
     assert kappa == pytest.approx((-0.8, -0.8)) and pushed == 1.0
     # the push lasts (d* stays 6 above its start): no new step, the guard is back after 4 s
-    kappa, pushed = _pushed_lean(make_learner("rs-tsmc"), 1.5, 7.5)
+    kappa, pushed = _pushed_lean(make_learner("rs-tsmc", push), 1.5, 7.5)
     assert kappa == pytest.approx((0.0, 0.0), abs=1e-6) and pushed == 0.0
-    # guard_push 0: never off
-    never = make_learner("rs-tsmc", LearnerConfig(guard_push=0.0))
-    assert _pushed_lean(never, 1.5, 3.0)[0] == pytest.approx((0.0, 0.0), abs=1e-6)
+    # guard_push 0 (the default): never off
+    assert _pushed_lean(make_learner("rs-tsmc"), 1.5, 3.0)[0] == pytest.approx((0.0, 0.0), abs=1e-6)
     # at 0.45 rad the |x1| floor is -0.4 (0.35-0.55 rad: -0.8 to 0); after a push its points
     # move out by push_floor (0.15 rad), so it is -0.8 until the push's period ends
-    kappa, pushed = _pushed_lean(make_learner("rs-tsmc", LearnerConfig(lean_guard_tau=0.0)),
-                                 1.5, 3.0, 0.45)  # fmt: skip
+    no_guard = LearnerConfig(lean_guard_tau=0.0, guard_push=3.0)
+    kappa, pushed = _pushed_lean(make_learner("rs-tsmc", no_guard), 1.5, 3.0, 0.45)
     assert kappa == pytest.approx((-0.8, -0.8)) and pushed == 1.0
     kappa, _ = _pushed_lean(
         make_learner("rs-tsmc", LearnerConfig(lean_guard_tau=0.0)), 9.0, 3.0, 0.45
