@@ -297,17 +297,21 @@ class RsTsmcLearner(LearnerBase):
 
     # --- internals ------------------------------------------------------------------------
 
-    def _recent_lean(self) -> float:
-        """The largest |x1| over the last ``lean_calm`` seconds of samples (the last sample's
-        with ``lean_calm`` 0): the no-lowering rule of :meth:`_select` reads it."""
-        out = 0.0
+    def _recent(self, seconds: float) -> list[tuple[float, float, float, float, float]]:
+        """The samples of the last ``seconds`` (and the one just before), newest first."""
+        out = []
         if self.samples:
-            t_end = self.samples[-1][0] - self.cfg.lean_calm
+            t_end = self.samples[-1][0] - seconds
             for smp in reversed(self.samples):
-                out = max(out, abs(smp[1]))
+                out.append(smp)
                 if smp[0] <= t_end:
                     break
         return out
+
+    def _recent_lean(self) -> float:
+        """The largest |x1| over the last ``lean_calm`` seconds of samples (the last sample's
+        with ``lean_calm`` 0): the no-lowering rule of :meth:`_select` reads it."""
+        return max((abs(smp[1]) for smp in self._recent(self.cfg.lean_calm)), default=0.0)
 
     def _pushed(self, t: float) -> bool:
         """True while the lean guard is off after a push: a step of the mean d* larger than
@@ -321,13 +325,7 @@ class RsTsmcLearner(LearnerBase):
         from gravity by how fast d* steps; near a fall the |x1| floor still raises the gains."""
         c = self.cfg
         if c.guard_push > 0.0 and self.samples:
-            t_from = self.samples[-1][0] - 2.0 * c.guard_push_s - 1e-9
-            recent = []
-            for smp in reversed(self.samples):
-                recent.append(smp)
-                if smp[0] < t_from:
-                    break
-            arr = np.array(recent[::-1])
+            arr = np.array(self._recent(2.0 * c.guard_push_s + 1e-9)[::-1])
             if abs(push_step(arr[:, 0], arr[:, 2], arr[:, 4], c.guard_push_s)) > c.guard_push:
                 if t < self._push_end():
                     self.push_spans[-1][1] = t + c.guard_push_hold
