@@ -43,7 +43,7 @@
       lean_guard:
       - 0.12
       - 0.25
-      guard_push: 0.0
+      guard_push: 4.0
       guard_push_s: 0.5
       guard_push_hold: 4.0
       push_floor: 0.15

@@ -56,10 +56,11 @@ class LearnerConfig:
     lean_guard_tau: float = 1.0  # adp: s, running mean of x1 for the lean guard (0: off)
     lean_guard: tuple[float, float] = (0.12, 0.25)  # adp: rad, |mean x1| over which the
     # lean guard raises the safety floor from kappa_min to its top (as safety_x1 does for |x1|)
-    guard_push: float = 0.0  # adp: 1/s^2, a step of the mean d* between the last two
+    guard_push: float = 4.0  # adp: 1/s^2, a step of the mean d* between the last two
     # guard_push_s windows beyond this is a push: the lean guard is off for guard_push_hold s
-    # after it (a push, not gravity, leans the robot; 0: never off, the default: 3 pays in
-    # case 2's batch runs but also fired in the real-time graph, docs/learner.md round 6)
+    # after it (a push, not gravity, leans the robot; 0: never off). Case 2's pulses read 5-8,
+    # case 1's disturbance at most 2.2 (2.7 with 5x the sweep's pavement noise); round 7 of
+    # docs/learner.md
     guard_push_s: float = 0.5  # adp: s, each of the two windows of that step
     guard_push_hold: float = 4.0  # adp: s, the lean guard stays off this long after a push
     push_floor: float = 0.15  # adp: rad, and the |x1| floor's points move out by this much

@@ -34,11 +34,10 @@ iteration -- but changes what the critic and the actor are:
   top of K over ``rescue_x1`` (:meth:`RsTsmcLearner.floor_points`), and raised by the lean
   guard: the gains are never lowered while the robot is far from upright, a shrinking of K that
   keeps the finite-time reaching of Assumption 2 where the reproduction found K alone does not
-  (case 2's pulses). With the option ``guard_push`` (off by default) the lean guard is off, and
-  the floor moved out by ``push_floor``, for ``guard_push_hold`` seconds after a push (a step of
-  the mean d*, :func:`push_step`): a pushed lean is not gravity's, and raising the gains through
-  it cost the plants whose gravity helps; but the test also fired on case 1's swings in the
-  real-time graph (round 6, docs/learner.md).
+  (case 2's pulses). After a push (a step of the mean d*, :func:`push_step`, beyond
+  ``guard_push``) the lean guard is off, and the floor moved out by ``push_floor``, for
+  ``guard_push_hold`` seconds: a pushed lean is not gravity's, and raising the gains through it
+  cost the plants whose gravity helps (rounds 6 and 7, docs/learner.md).
 """
 
 from __future__ import annotations

@@ -17,6 +17,7 @@ from rwbr_learner.disturbance_replay import ReplayRun
 from rwbr_learner.factory import make_learner
 from rwbr_learner.radp import RadpActorCritic
 from rwbr_learner.rs_tsmc import RsTsmcLearner, fit_gravity, push_step
+from rwbr_sim.disturbance import CASE2_PULSES
 from rwbr_tools.episode import EpisodeConfig, run_episode
 
 SQRT3 = math.sqrt(3.0)
@@ -287,6 +288,32 @@ def test_push_step_reads_a_step_of_the_mean_disturbance():
     assert push_step(t[gap], x2[gap], u[gap], 0.5) == 0.0  # a stalled loop is not a push
 
 
+def _push_readings(case: int, noise_std: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
+    """push_step over the last 1 s at every other sample of a TSMC episode on the paper's
+    plant: (times, readings)."""
+    s = run_episode(EpisodeConfig(case=case, controller="tsmc", noise_std=noise_std)).series
+    t, x2, u = s["t"], s["x2"], s["u"]
+    ks = np.arange(60, len(t), 2)
+    vals = []
+    for k in ks:
+        i = max(int(np.searchsorted(t, t[k] - 1.0 - 1e-9)) - 1, 0)
+        vals.append(push_step(t[i : k + 1], x2[i : k + 1], u[i : k + 1], 0.5))
+    return t[ks], np.abs(vals)
+
+
+def test_the_default_push_threshold_tells_case_2_pulses_from_case_1():
+    # the default guard_push with margin on both sides: case 1's disturbance (with the sweep's
+    # pavement noise, 0.01, and 5 times that) never reads as a push, each case-2 pulse does
+    # within 0.5 s of its start
+    thr = LearnerConfig().guard_push
+    for noise in (0.0, 0.01, 0.05):
+        assert _push_readings(1, noise)[1].max() < 0.7 * thr
+    t, vals = _push_readings(2)
+    for start, _, _ in CASE2_PULSES:
+        assert vals[(t > start) & (t < start + 0.5)].max() > 1.2 * thr
+        assert vals[(t > start - 4.0) & (t < start)].max() < thr  # and none before it
+
+
 def _pushed_lean(
     lrn, push_at: float, seconds: float, x1: float = 0.3
 ) -> tuple[tuple[float, float], float]:
@@ -305,23 +332,24 @@ def _pushed_lean(
 
 
 def test_lean_guard_is_off_for_guard_push_hold_after_a_push():
-    # guard_push 3 (an option, off by default): pushed at 1.5 s, the lean is the push's, and
+    # guard_push (4, the default): pushed at 1.5 s by a step of 6, the lean is the push's, and
     # the guard stays off until 5.5 s
-    push = LearnerConfig(guard_push=3.0)
+    push = LearnerConfig()
     kappa, pushed = _pushed_lean(make_learner("rs-tsmc", push), 1.5, 3.0)
     assert kappa == pytest.approx((-0.8, -0.8)) and pushed == 1.0
     # the push lasts (d* stays 6 above its start): no new step, the guard is back after 4 s
     kappa, pushed = _pushed_lean(make_learner("rs-tsmc", push), 1.5, 7.5)
     assert kappa == pytest.approx((0.0, 0.0), abs=1e-6) and pushed == 0.0
-    # guard_push 0 (the default): never off
-    assert _pushed_lean(make_learner("rs-tsmc"), 1.5, 3.0)[0] == pytest.approx((0.0, 0.0), abs=1e-6)
+    # guard_push 0: never off
+    never = make_learner("rs-tsmc", LearnerConfig(guard_push=0.0))
+    assert _pushed_lean(never, 1.5, 3.0)[0] == pytest.approx((0.0, 0.0), abs=1e-6)
     # at 0.45 rad the |x1| floor is -0.4 (0.35-0.55 rad: -0.8 to 0); after a push its points
     # move out by push_floor (0.15 rad), so it is -0.8 until the push's period ends
-    no_guard = LearnerConfig(lean_guard_tau=0.0, guard_push=3.0)
+    no_guard = LearnerConfig(lean_guard_tau=0.0)
     kappa, pushed = _pushed_lean(make_learner("rs-tsmc", no_guard), 1.5, 3.0, 0.45)
     assert kappa == pytest.approx((-0.8, -0.8)) and pushed == 1.0
     kappa, _ = _pushed_lean(
-        make_learner("rs-tsmc", LearnerConfig(lean_guard_tau=0.0)), 9.0, 3.0, 0.45
+        make_learner("rs-tsmc", LearnerConfig(lean_guard_tau=0.0, guard_push=0.0)), 1.5, 3.0, 0.45
     )
     assert kappa == pytest.approx((-0.4, -0.4))
 
