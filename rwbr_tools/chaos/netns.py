@@ -144,6 +144,7 @@ class TwoHosts:
         """The environment of a DDS process on ``side``: UDPv4 over the veth only."""
         env = dict(os.environ if base is None else base)
         env["FASTDDS_BUILTIN_TRANSPORTS"] = "UDPv4"
+        env.pop("FASTRTPS_DEFAULT_PROFILES_FILE", None)  # its whitelist is the loopback only
         env["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "SUBNET"
         env["ROS_STATIC_PEERS"] = self.peer(side).address
         env.pop("ROS_LOCALHOST_ONLY", None)

@@ -15,6 +15,7 @@ from msg_defs import (
     LEARNER_TELEMETRY,
     SIM_TELEMETRY,
 )
+from rwbr_common.dds_transport import KEYS as DDS_KEYS
 
 
 class Monitor:
@@ -31,8 +32,9 @@ class Monitor:
 
         from msg_defs.qos import to_rclpy
 
-        for k in ("ROS_AUTOMATIC_DISCOVERY_RANGE", "ROS_LOG_DIR"):
-            os.environ.setdefault(k, env[k])
+        for k in ("ROS_LOG_DIR", *DDS_KEYS):  # this process's participant as the nodes' ones
+            if k in env:
+                os.environ[k] = env[k]
         self.context = Context()
         kw = {"domain_id": domain_id} if domain_id is not None else {}
         rclpy.init(context=self.context, signal_handler_options=SignalHandlerOptions.NO, **kw)

@@ -11,6 +11,8 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
+from rwbr_common.dds_transport import localhost_udp
+
 REPO_ROOT = Path(__file__).resolve().parents[2]
 
 
@@ -20,6 +22,7 @@ def ros_environment(domain_id: int | None, log_dir: Path) -> dict[str, str]:
     if domain_id is not None:
         env["ROS_DOMAIN_ID"] = str(domain_id)
     env.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+    env = localhost_udp(env)  # UDP on 127.0.0.1, not shared memory (rwbr_common.dds_transport)
     env.setdefault("ROS_LOG_DIR", str(log_dir / "ros"))
     env.setdefault("AMENT_PREFIX_PATH", sys.prefix)
     env["PYTHONUNBUFFERED"] = "1"

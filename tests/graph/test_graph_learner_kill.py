@@ -4,6 +4,7 @@ applies an expired correction, and applies corrections again once a new learner 
 from __future__ import annotations
 
 import signal
+from pathlib import Path
 
 import pytest
 from node_helpers import Collector, Spinner
@@ -15,6 +16,12 @@ from msg_defs import CONTROL_TELEMETRY, GAIN_CORRECTION, IMU, SIM_TELEMETRY, WHE
 pytestmark = [pytest.mark.ros, pytest.mark.slow]
 
 HORIZON = 0.1
+
+
+def _shm_threads(pid: int) -> list[str]:
+    """Names of the Fast DDS shared-memory threads of process ``pid``."""
+    names = [p.read_text().strip() for p in Path(f"/proc/{pid}/task").glob("*/comm")]
+    return [n for n in names if n.startswith("dds.shm")]
 
 
 def test_learner_killed_and_restarted(tmp_path):
@@ -46,6 +53,9 @@ def test_learner_killed_and_restarted(tmp_path):
             "rwbr_sim.sim_node", ["--ros-args", "-p", "disturbance.case:=1", *rt]
         )
         spin.spin_until(lambda: probe.count_subscribers(WHEEL_EFFORT_CMD.name) >= 1, 20, "sim")
+        # UDP on 127.0.0.1, no shared memory: with it a loop stalled ~0.33 s when the new
+        # learner joined (rwbr_common.dds_transport)
+        assert not _shm_threads(ctrl.pid) and not _shm_threads(sim.pid)
 
         def valid_recent(n: int = 25) -> float:
             rows = ctrl_tel.named()[-n:]

@@ -5,6 +5,8 @@ from __future__ import annotations
 import pytest
 from ros_helpers import ros_env
 
+from rwbr_common.dds_transport import KEYS as DDS_KEYS
+
 
 @pytest.fixture
 def context(tmp_path, monkeypatch):
@@ -15,8 +17,9 @@ def context(tmp_path, monkeypatch):
     from rclpy.signals import SignalHandlerOptions
 
     env = ros_env(tmp_path)
-    for k in ("ROS_DOMAIN_ID", "ROS_LOG_DIR", "ROS_AUTOMATIC_DISCOVERY_RANGE"):
-        monkeypatch.setenv(k, env[k])
+    for k in ("ROS_DOMAIN_ID", "ROS_LOG_DIR", *DDS_KEYS):
+        if k in env:
+            monkeypatch.setenv(k, env[k])
     made = []
 
     def make(*ros_args: str):

@@ -25,6 +25,9 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from rwbr_common.dds_transport import KEYS as DDS_KEYS
+from rwbr_common.dds_transport import localhost_udp
+
 REPO_ROOT = Path(__file__).resolve().parents[2]
 DOMAIN_FIRST, DOMAIN_COUNT = 100, 132  # 100..231 (Fast DDS's port mapping ends at 232)
 DISCOVERY_TIMEOUT_S = 10.0
@@ -71,6 +74,7 @@ def ros_env(
     log_dir.mkdir(parents=True, exist_ok=True)
     env["ROS_DOMAIN_ID"] = str(pick_domain_id() if domain_id is None else domain_id)
     env["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
+    env = localhost_udp(env)  # UDP on 127.0.0.1, not shared memory (rwbr_common.dds_transport)
     env["ROS_LOG_DIR"] = str(log_dir)
     env["PYTHONUNBUFFERED"] = "1"
     env.setdefault("AMENT_PREFIX_PATH", sys.prefix)
@@ -183,11 +187,14 @@ class GraphProbe:
         from rclpy.context import Context
         from rclpy.signals import SignalHandlerOptions
 
-        keys = ("ROS_AUTOMATIC_DISCOVERY_RANGE", "ROS_LOG_DIR", "ROS_DOMAIN_ID")
+        keys = ("ROS_LOG_DIR", "ROS_DOMAIN_ID", *DDS_KEYS)
         saved = {k: os.environ.get(k) for k in keys}
         try:
             for k in keys:
-                os.environ[k] = env[k]
+                if k in env:
+                    os.environ[k] = env[k]
+                else:
+                    os.environ.pop(k, None)
             self.context = Context()
             rclpy.init(
                 context=self.context,
