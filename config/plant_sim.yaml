@@ -39,6 +39,7 @@
     wait_for_command: true
     wait_subscribers: 1
     wait_telemetry_subscribers: 0
+    start_settle: 0.5
     publish_clock: false
     speed: 1.0
     lockstep_period: 0.0

@@ -119,6 +119,7 @@ class SimNode(Node):
         self.fell_at: float | None = None
         self.finished = False
         self._audience = False
+        self._matched_at: float | None = None  # wall time the expected subscribers matched
         self.stats = LoopStats(self.dt if not self.sim_time else self.dt / max(cfg["speed"], 1e-9))
         self._sent: dict[int, float] = {}  # state stamp -> wall time it was published
         self._wall0 = monotonic()
@@ -272,12 +273,21 @@ class SimNode(Node):
             self.pub_tel.publish(named_vector_msg(stamp, SIM_FIELDS, values))
 
     def _audience_ready(self) -> bool:
-        """True once every expected subscriber has matched (then it stays True)."""
+        """True once every expected subscriber has matched and ``start_settle`` wall seconds
+        have passed since (then it stays True). The count is the publisher's side of each
+        match; the settle time lets the subscribers' side complete too (a recorder lost the
+        first two IMU samples of a graph when t = 0 came on the publisher's side alone)."""
         if not self._audience:
             cfg = self.params.config
-            self._audience = (
+            if self._matched_at is None and (
                 self.pub_imu.get_subscription_count() >= cfg["wait_subscribers"]
                 and self.pub_tel.get_subscription_count() >= cfg["wait_telemetry_subscribers"]
+            ):
+                self._matched_at = monotonic()
+            waits = cfg["wait_subscribers"] + cfg["wait_telemetry_subscribers"] > 0
+            settle = cfg["start_settle"] if waits else 0.0
+            self._audience = (
+                self._matched_at is not None and monotonic() - self._matched_at >= settle
             )
         return self._audience
 

@@ -66,6 +66,13 @@ SIM_SCHEMA = NodeSchema(
             "the same for the sim telemetry (e.g. a monitor + recorder)",
             non_negative("wait_telemetry_subscribers"),
         ),
+        "start_settle": Scalar(
+            0.5,
+            "wall s: once those subscribers have matched, hold the initial state this much "
+            "longer: a publisher can see a subscriber before the subscriber sees it, and a "
+            "message sent in between is lost to that subscriber (0: start at once)",
+            non_negative("start_settle"),
+        ),
         "publish_clock": Scalar(False, "run on sim time: publish /clock, stamp with sim time"),
         "speed": Scalar(
             1.0,
