@@ -10,11 +10,14 @@ the robot swings (0.24 rad in the learner-kill test). Over UDP on the loopback t
 never stalled (0 stalls in 24 learner starts, against a stall in most runs of 4 starts).
 
 :func:`localhost_udp` gives a process environment the Fast DDS profile
-``fastdds_localhost_udp.xml`` (UDPv4 whitelisted to 127.0.0.1, builtin transports off) with
-the discovery range SUBNET, so that rmw_fastrtps takes the profile's transport as it is: the
-traffic stays on 127.0.0.1, as LOCALHOST kept it. An environment that already chooses a transport
-or a profile, or a discovery range other than LOCALHOST (a robot and a PC on a network), is left
-as it is.
+``fastdds_localhost_udp.xml`` with the discovery range SUBNET, so that rmw_fastrtps takes the
+profile as it is. The profile is what rmw_fastrtps builds for LOCALHOST minus shared memory:
+UDPv4 whitelisted to 127.0.0.1 (builtin transports off), unicast discovery to the participant
+ports of 127.0.0.1, no multicast; so the traffic stays on 127.0.0.1, as LOCALHOST kept it. It
+also has 4 MiB socket buffers and announces a participant for 2 s after start and every second
+after, which a recorder of a 9-participant fleet needed over UDP (docs/nodes.md). An environment
+that already chooses a transport or a profile, or a discovery range other than LOCALHOST (a
+robot and a PC on a network), is left as it is.
 """
 
 from __future__ import annotations

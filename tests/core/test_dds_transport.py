@@ -28,7 +28,7 @@ def test_an_environment_that_chose_its_transport_or_a_network_is_left_alone():
         assert localhost_udp(env) == env
 
 
-def test_the_profile_is_udp_on_the_loopback_only():
+def test_the_profile_is_udp_on_the_loopback_only_with_unicast_discovery():
     root = ET.parse(PROFILE).getroot()
     desc = root.findall("f:transport_descriptors/f:transport_descriptor", NS)
     assert [d.findtext("f:type", namespaces=NS) for d in desc] == ["UDPv4"]
@@ -38,3 +38,9 @@ def test_the_profile_is_udp_on_the_loopback_only():
     assert part.findtext("f:rtps/f:useBuiltinTransports", namespaces=NS) == "false"
     used = [t.text for t in part.findall("f:rtps/f:userTransports/f:transport_id", NS)]
     assert used == [desc[0].findtext("f:transport_id", namespaces=NS)]
+    builtin = part.find("f:rtps/f:builtin", NS)
+    assert builtin is not None
+    assert builtin.find("f:metatrafficMulticastLocatorList", NS) is None  # no multicast
+    for tag in ("metatrafficUnicastLocatorList", "initialPeersList"):
+        addrs = builtin.findall(f"f:{tag}/f:locator/f:udpv4/f:address", NS)
+        assert [a.text for a in addrs] == ["127.0.0.1"], tag
