@@ -28,15 +28,21 @@ SUBSCRIBER = REPO_ROOT / "tests" / "support" / "fixtures_subscriber.py"
 
 
 def _rwbr(env: dict[str, str], *args: str, timeout: float = 60.0) -> subprocess.CompletedProcess:
-    return subprocess.run(
-        [sys.executable, "-m", "rwbr_tools.cli", *args],
-        env=env,
-        cwd=REPO_ROOT,
-        capture_output=True,
-        text=True,
-        timeout=timeout,
-        check=False,
-    )
+    """``rwbr args...``; past ``timeout`` it is stopped with SIGABRT, so that the Python fault
+    handler prints where every thread of it hung (a CI replay once hung silently), and the
+    test fails with that in its message."""
+    cmd = [sys.executable, "-m", "rwbr_tools.cli", *args]
+    env = {**env, "PYTHONFAULTHANDLER": "1"}
+    with subprocess.Popen(
+        cmd, env=env, cwd=REPO_ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True
+    ) as proc:
+        try:
+            out, err = proc.communicate(timeout=timeout)
+        except subprocess.TimeoutExpired:
+            proc.send_signal(signal.SIGABRT)
+            out, err = proc.communicate(timeout=30)
+            pytest.fail(f"rwbr {' '.join(args)} still running after {timeout} s:\n{err[-6000:]}")
+    return subprocess.CompletedProcess(cmd, proc.returncode, out, err)
 
 
 def _rosbags_signatures(bag: Path) -> dict[str, list[list[Any]]]:
