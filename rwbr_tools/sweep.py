@@ -23,7 +23,7 @@ from typing import Any
 
 import numpy as np
 
-from rwbr_common.model import RwbrParams
+from rwbr_common.model import RwbrParams, mismatch
 from rwbr_common.settings import build_dataclass
 from rwbr_common.values import to_float, to_int, to_str
 from rwbr_tools.batch_episode import EpisodeOutcome, run_batch_episode
@@ -118,6 +118,9 @@ class SweepSpec:
     controllers: tuple[str, ...] = CONTROLLERS
     const_kappas: tuple[tuple[float, float], ...] = ()
     chunk: int = DEFAULT_CHUNK
+    #: keep only the drawn plants whose gravity mismatch gamma (1/s^2, :func:`mismatch`) lies
+    #: in [lo, hi] (None: every plant), e.g. the high-gravity plants that make a tail
+    gravity_range: tuple[float, float] | None = None
 
     def __post_init__(self) -> None:
         if self.box is None:
@@ -132,6 +135,12 @@ class SweepSpec:
                 f"phi0 range must be 0 <= lo <= hi < the fall angle {self.base.fall_angle:.3f}, "
                 f"got {lo}, {hi}"
             )
+        if self.gravity_range is not None:
+            g_lo, g_hi = self.gravity_range
+            if not (math.isfinite(g_lo) and math.isfinite(g_hi) and g_lo < g_hi):
+                raise ValueError(
+                    f"gravity range must be finite with lo < hi (1/s^2), got {g_lo}, {g_hi}"
+                )
         if not (math.isfinite(self.noise_std) and self.noise_std >= 0.0):
             raise ValueError(f"noise must be finite and >= 0, got {self.noise_std!r}")
         if not (0.0 <= self.noise_fraction <= 1.0):
@@ -185,6 +194,7 @@ class SweepSpec:
             "controllers": list(self.controllers),
             "const_kappas": [list(k) for k in self.const_kappas],
             "chunk": self.chunk,
+            "gravity_range": list(self.gravity_range) if self.gravity_range else None,
         }
 
 
@@ -198,6 +208,7 @@ SWEEP_KEYS: tuple[str, ...] = (
     "controllers",
     "const_kappas",
     "chunk",
+    "gravity_range",
 )
 #: Experiment keys that a sweep draws per plant or sets per run: ignored, with a note.
 REPLACED_KEYS: tuple[str, ...] = ("true_params", "phi0", "case", "controller", "const_kappa")
@@ -229,6 +240,7 @@ def build_spec(
     const_kappas: Sequence[tuple[float, float]] | None = None,
     chunk: int | None = None,
     episode: Mapping[str, Any] | None = None,
+    gravity_range: tuple[float, float] | None = None,
 ) -> tuple[SweepSpec, list[str]]:
     """A :class:`SweepSpec` from config settings ``data`` (the experiment's keys plus
     :data:`SWEEP_KEYS`) and flags (not None: given, they win). ``episode`` holds flag overrides
@@ -265,6 +277,8 @@ def build_spec(
         const_kappas = [
             _pair(k, "const_kappas[]") for k in _items(sw.get("const_kappas", []), "const_kappas")
         ]
+    if gravity_range is None and sw.get("gravity_range") is not None:
+        gravity_range = _pair(sw["gravity_range"], "gravity_range")
     spec = SweepSpec(
         base=base,
         plants=plants
@@ -283,6 +297,7 @@ def build_spec(
         controllers=tuple(controllers),
         const_kappas=tuple(tuple(k) for k in const_kappas),  # type: ignore[misc]
         chunk=chunk if chunk is not None else to_int("chunk", sw.get("chunk", DEFAULTS.chunk)),
+        gravity_range=gravity_range,
     )
     return spec, notes
 
@@ -308,9 +323,16 @@ class Plant:
     noise_std: float
     seed: int
 
+    def mismatch(self, nominal: RwbrParams) -> tuple[float, float]:
+        """(gamma, b - 1) of this plant against ``nominal`` (:func:`rwbr_common.model.mismatch`)."""
+        return mismatch(RwbrParams(self.J, self.I2, self.M, nominal.g), nominal)
+
 
 def draw_population(spec: SweepSpec) -> list[Plant]:
-    """The ``spec.plants`` plants, each from one row of draws of Generator(``spec.seed``)."""
+    """The ``spec.plants`` plants, each from one row of draws of Generator(``spec.seed``);
+    with ``spec.gravity_range``, only those whose gravity mismatch lies in it, each with the
+    index and values it has in the whole draw (a plant is the same plant with or without the
+    filter). Raises ValueError if the filter leaves no plant."""
     assert spec.box is not None
     u = np.random.default_rng(spec.seed).random((spec.plants, 7))
     lo, hi = spec.phi0_range
@@ -323,7 +345,17 @@ def draw_population(spec: SweepSpec) -> list[Plant]:
         phi0 = (lo + (hi - lo) * row[3]) * (1.0 if row[4] < 0.5 else -1.0)
         noise = spec.noise_std if row[5] < spec.noise_fraction else 0.0
         plants.append(Plant(i, *(float(v) for v in vals), float(phi0), noise, int(row[6] * 2**31)))
-    return plants
+    if spec.gravity_range is None:
+        return plants
+    lo, hi = spec.gravity_range
+    nominal = spec.base.nominal_params
+    kept = [p for p in plants if lo <= p.mismatch(nominal)[0] <= hi]
+    if not kept:
+        raise ValueError(
+            f"no plant of the {spec.plants} drawn has a gravity mismatch in [{lo:g}, {hi:g}] "
+            "1/s^2; draw more plants or widen the range"
+        )
+    return kept
 
 
 @dataclass(frozen=True)
@@ -402,6 +434,8 @@ class RunRecord:
     phi0: float
     noise_std: float
     seed: int
+    gravity: float  # gamma, 1/s^2: the plant's gravity mismatch (rwbr_common.model.mismatch)
+    input_gain: float  # b - 1: its input-gain mismatch
     case: int
     controller: str
     V_c: float
@@ -444,8 +478,9 @@ def collect_runs(
         for p, out in zip(task.plants, res.outcomes, strict=True):
             by_key[(p.index, task.case, task.controller)] = (p, out)
     labels = spec.labels()
+    nominal = spec.base.nominal_params
     runs: list[RunRecord] = []
-    for i in range(spec.plants):
+    for i in sorted({key[0] for key in by_key}):
         for case in spec.cases:
             ref = by_key.get((i, case, "tsmc"))
             for label in labels:
@@ -462,6 +497,7 @@ def collect_runs(
                         p.phi0,
                         p.noise_std,
                         p.seed,
+                        *p.mismatch(nominal),
                         case,
                         label,
                         out.V_c,

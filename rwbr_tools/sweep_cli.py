@@ -77,6 +77,16 @@ def register(sub: argparse._SubParsersAction) -> None:
         default=None,
         help="|phi0| drawn uniformly in [LO, HI] rad, random sign (0.05 0.2)",
     )
+    p.add_argument(
+        "--gravity-range",
+        type=float,
+        nargs=2,
+        metavar=("LO", "HI"),
+        default=None,
+        help="keep only the drawn plants whose gravity mismatch gamma = (M g - M_N g) / (J - I2) "
+        "lies in [LO, HI] 1/s^2, each as numbered in the whole draw (default: every plant); "
+        "e.g. 7 30 for the high-gravity plants of case 1's tail (docs/sweep.md)",
+    )
     p.add_argument("--noise", type=float, default=None, help="pavement noise std, N m (0.01)")
     p.add_argument(
         "--noise-fraction", type=float, default=None, help="share of plants with noise (0.5)"
@@ -130,6 +140,7 @@ def _spec(args: argparse.Namespace) -> tuple[SweepSpec, list[str]]:
         const_kappas=args.const_kappa,
         chunk=args.chunk,
         episode=episode,
+        gravity_range=tuple(args.gravity_range) if args.gravity_range else None,
     )
 
 
@@ -146,12 +157,12 @@ def run(args: argparse.Namespace) -> int:
         check_output_path(args.json, "--json")
         check_output_path(args.csv, "--csv")
         check_output_dir(args.plots, "--plots")
+        plants = draw_population(spec)
     except (ValueError, OSError) as exc:
         print(f"rwbr sweep: {exc}", file=sys.stderr)
         return 2
     for note in notes:
         print(f"rwbr sweep: note: {note}", file=sys.stderr)
-    plants = draw_population(spec)
     tasks = make_tasks(spec, plants)
     n_episodes = sum(t.episodes for t in tasks)
     bar = None
@@ -182,7 +193,7 @@ def run(args: argparse.Namespace) -> int:
             bar.close()
     runs = collect_runs(spec, tasks, sorted(results, key=lambda r: r.index))
     summary = summarise(spec, runs)
-    print(format_summary(summary, spec.plants))
+    print(format_summary(summary, len(plants)))
     print(
         f"{n_episodes} episodes ({len(tasks)} tasks) in {info.wall_s:.1f} s on {info.workers} "
         f"{info.executor} worker{'s' if info.workers != 1 else ''}"

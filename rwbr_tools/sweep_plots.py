@@ -1,10 +1,10 @@
 """PNGs of a population sweep (matplotlib, Agg backend): the distribution of ``ratio`` per
-controller and case, ``ratio`` against each parameter's deviation from nominal, and where falls
-happen."""
+controller and case, ``ratio`` against each parameter's deviation from nominal and against the
+gravity mismatch, and where falls happen."""
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -51,20 +51,21 @@ def plot_sweep(spec: SweepSpec, runs: Sequence[RunRecord], out: Path) -> list[Pa
         ax.set_xticks(range(len(others)), others, rotation=20, fontsize=8)
         ax.set_title(f"case {case}")
         ax.set_ylabel("V_c / V_c(TSMC)")
-    fig.suptitle(f"ratio to TSMC over {spec.plants} plants (falls left out)")
+    n_plants = len({r.plant for r in runs})
+    fig.suptitle(f"ratio to TSMC over {n_plants} plants (falls left out)")
     written.append(_save(fig, out / "ratio_distribution.png"))
-    # 2. ratio against each parameter's deviation (and |phi0|)
-    cols = [*PARAMS, "phi0"]
+    # 2. ratio against each parameter's deviation, the gravity mismatch and |phi0|
+    cols = [*PARAMS, "gravity", "phi0"]
     fig, axes = plt.subplots(len(cases), len(cols), figsize=(3.2 * len(cols), 3 * len(cases)))
     axes = np.atleast_2d(axes)
     for row, case in zip(axes, cases, strict=True):
         for ax, name in zip(row, cols, strict=True):
             for c in others:
                 pts = [r for r in sel(case, c) if r.ratio is not None]
-                x = [abs(r.phi0) if name == "phi0" else dev(r, name) for r in pts]
+                x = [_coord(r, name, dev) for r in pts]
                 ax.plot(x, [r.ratio for r in pts], ".", color=colours[c], ms=4, label=c)
             ax.axhline(1.0, color="k", lw=0.8, ls="--")
-            ax.set_xlabel("|phi0| (rad)" if name == "phi0" else f"{name} - nominal (%)")
+            ax.set_xlabel(AXIS.get(name, f"{name} - nominal (%)"))
             ax.set_title(f"case {case}", fontsize=9)
         row[0].set_ylabel("V_c / V_c(TSMC)")
     axes[0][0].legend(fontsize=7)
@@ -115,6 +116,18 @@ def plot_sweep(spec: SweepSpec, runs: Sequence[RunRecord], out: Path) -> list[Pa
         row[2].set_title(f"case {case}: when", fontsize=9)
     written.append(_save(fig, out / "falls.png"))
     return written
+
+
+#: x-axis labels of the columns that are not a parameter's deviation
+AXIS = {"phi0": "|phi0| (rad)", "gravity": "gravity mismatch gamma (1/s^2)"}
+
+
+def _coord(r: RunRecord, name: str, dev: Callable[[RunRecord, str], float]) -> float:
+    if name == "phi0":
+        return abs(r.phi0)
+    if name == "gravity":
+        return r.gravity
+    return dev(r, name)
 
 
 def _save(fig: Figure, path: Path) -> Path:

@@ -16,6 +16,7 @@ from pathlib import Path
 import psutil
 import pytest
 
+from rwbr_common.model import NOMINAL_PARAMS, TRUE_PARAMS, RwbrParams, mismatch
 from rwbr_tools.batch_episode import EpisodeOutcome
 from rwbr_tools.cli import main
 from rwbr_tools.sweep import (
@@ -45,8 +46,8 @@ SWEEP = [
     "--no-progress",
 ]  # fmt: skip
 RUN_KEYS = (
-    "plant", "J", "I2", "M", "phi0", "noise_std", "seed", "case", "controller", "V_c", "fell",
-    "fell_at", "peak_phi", "peak_tau", "peak_wheel_speed", "ratio",
+    "plant", "J", "I2", "M", "phi0", "noise_std", "seed", "gravity", "input_gain", "case",
+    "controller", "V_c", "fell", "fell_at", "peak_phi", "peak_tau", "peak_wheel_speed", "ratio",
 )  # fmt: skip
 
 
@@ -80,6 +81,44 @@ def test_population_is_seeded_per_plant_and_inside_the_box():
     box = spec.box
     true = spec.base.true_params
     assert all(box_lo <= getattr(true, n) <= box_hi for n, (box_lo, box_hi) in box.__dict__.items())
+
+
+def test_mismatch_is_eq_4s_gravity_and_input_gain_of_the_true_plant():
+    assert mismatch(NOMINAL_PARAMS, NOMINAL_PARAMS) == (0.0, 0.0)
+    gamma, b1 = mismatch(TRUE_PARAMS, NOMINAL_PARAMS)
+    # the paper's true plant: (0.2742 - 0.2544) 9.81 / (0.033 - 0.004), 0.0333 / 0.029 - 1
+    assert gamma == pytest.approx(6.698, abs=1e-3) and b1 == pytest.approx(0.1483, abs=1e-4)
+    # more mass than modelled: more gravity; a heavier J - I2: a smaller input gain
+    heavy = RwbrParams(J=NOMINAL_PARAMS.J * 1.1, I2=NOMINAL_PARAMS.I2, M=NOMINAL_PARAMS.M * 1.1)
+    g2, b2 = mismatch(heavy, NOMINAL_PARAMS)
+    assert g2 > 0.0 and b2 < 0.0
+
+
+def test_a_gravity_range_keeps_the_plants_of_the_whole_draw_that_lie_in_it():
+    every = draw_population(SweepSpec(plants=60, seed=3))
+    spec = SweepSpec(plants=60, seed=3, gravity_range=(3.0, 30.0))
+    kept = draw_population(spec)
+    # the same plants, by index and values, as in the draw without the filter
+    expected = [p for p in every if 3.0 <= p.mismatch(NOMINAL_PARAMS)[0] <= 30.0]
+    assert kept == expected and 0 < len(kept) < len(every)
+    assert {p.index for p in kept} < {p.index for p in every}
+    # their runs carry the plant's mismatch and the draw's plant numbers
+    tasks = make_tasks(spec, kept)
+    results = [
+        TaskResult(
+            t.index,
+            tuple(EpisodeOutcome(1.0, 0.5, 0.5, False, None, 0.1, 0.1, 1.0) for _ in t.plants),
+        )
+        for t in tasks
+    ]
+    runs = collect_runs(spec, tasks, results)
+    assert sorted({r.plant for r in runs}) == [p.index for p in kept]
+    for r in runs:
+        p = every[r.plant]
+        assert (r.gravity, r.input_gain) == p.mismatch(NOMINAL_PARAMS) and r.gravity >= 3.0
+    assert spec.settings()["gravity_range"] == [3.0, 30.0]
+    again, _ = build_spec(spec.settings())
+    assert again.gravity_range == (3.0, 30.0)
 
 
 def test_box_and_settings_are_validated():
@@ -207,6 +246,10 @@ def test_two_local_workers_and_another_chunk_give_the_same_numbers(tmp_path, ref
         (["--controller", "lqr"], "invalid choice"),
         (["--plants", "0"], "plants must be >= 1"),
         (["--duration", "-1"], "duration"),
+        (["--gravity-range", "5", "2"], "gravity range must be finite with lo < hi"),
+        (["--gravity-range", "nan", "2"], "gravity range must be finite"),
+        (["--gravity-range", "5"], "expected 2 arguments"),
+        (["--plants", "20", "--gravity-range", "40", "60"], "no plant of the 20 drawn"),
         (["--frobnicate"], "unrecognized arguments"),
     ],
 )
