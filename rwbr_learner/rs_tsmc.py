@@ -314,7 +314,7 @@ class RsTsmcLearner(LearnerBase):
 
     def _pushed(self, t: float) -> bool:
         """True while the lean guard is off after a push: a step of the mean d* larger than
-        ``guard_push`` (:func:`push_step`; 0, the default: never) within the last
+        ``guard_push`` (:func:`push_step`; 4 by default, 0: never) within the last
         ``guard_push_hold`` seconds.
 
         The guard (round 2) is for a plant with more gravity than nominal that leans slowly
