@@ -73,28 +73,31 @@ SETTINGS = (
 VARIANTS = [(n, f) for n in SETTINGS for f in (0.75, 1.25)]
 
 
-def _ratio(job: tuple[int, dict[str, object]]) -> float:
-    case, changes = job
-    tsmc = run_episode(EpisodeConfig(case=case, controller="tsmc")).V_c
+def _v_c(job: tuple[int, str, dict[str, object]]) -> float:
+    case, controller, changes = job
     rs = BASE
     for name, value in changes.items():
         rs = _replace(rs, name, value)
-    cfg = EpisodeConfig(case=case, learner=LearnerConfig(rs_tsmc=rs))
+    cfg = EpisodeConfig(case=case, controller=controller, learner=LearnerConfig(rs_tsmc=rs))
     res = run_episode(cfg)
     assert not res.fell
-    return res.V_c / tsmc
+    return res.V_c
 
 
 @pytest.mark.slow
-@pytest.mark.timeout(900)  # about 190 s on 2 loaded cores (a pair of episodes a variant)
+@pytest.mark.timeout(900)  # about 120 s on 2 loaded cores (one RS-TSMC episode a variant)
 def test_table_ii_ratios_have_no_cliffs():
-    jobs = [(case, {}) for case in (1, 2)]
-    jobs += [(case, {n: _moved(n, f)}) for n, f in VARIANTS for case in (1, 2)]
+    # TSMC once per case (it has no learner), then RS-TSMC's default and every moved setting
+    jobs: list[tuple[int, str, dict[str, object]]] = [(case, "tsmc", {}) for case in (1, 2)]
+    jobs += [(case, "rs-tsmc", {}) for case in (1, 2)]
+    jobs += [(case, "rs-tsmc", {n: _moved(n, f)}) for n, f in VARIANTS for case in (1, 2)]
     with ProcessPoolExecutor(max_workers=2) as pool:
-        ratios = list(pool.map(_ratio, jobs))
+        v_c = list(pool.map(_v_c, jobs))
+    tsmc = {1: v_c[0], 2: v_c[1]}
+    ratios = [v / tsmc[job[0]] for job, v in zip(jobs[2:], v_c[2:], strict=True)]
     base = {1: ratios[0], 2: ratios[1]}
     moved = {
-        (job[0], next(iter(job[1].items()))): r for job, r in zip(jobs[2:], ratios[2:], strict=True)
+        (job[0], next(iter(job[2].items()))): r for job, r in zip(jobs[4:], ratios[2:], strict=True)
     }
     worst = {
         key: round(r - base[key[0]], 4) for key, r in moved.items() if abs(r - base[key[0]]) > 0.03
