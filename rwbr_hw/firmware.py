@@ -7,18 +7,15 @@ four port functions given as Python callables.
 from __future__ import annotations
 
 import ctypes as ct
-import hashlib
 import math
-import os
-import shutil
-import subprocess
-import tempfile
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
+from rwbr_common import native
 from rwbr_common.bounds import MAX_WHEEL_TORQUE
 from rwbr_common.model import NOMINAL_PARAMS, RwbrParams
+from rwbr_common.native import build_shared, source_hash
 from rwbr_control.tsmc import KappaBounds, TsmcGains
 from rwbr_control.wheel_loop import WheelLoopConfig, loop_gains
 from rwbr_sim.actuator import ActuatorLimits
@@ -66,38 +63,18 @@ VALUES = ("tau", "running", "watchdog", "V_c", "V_c_effort", "kappa_valid")
 
 
 def _source_hash() -> str:
-    h = hashlib.sha256()
-    for p in sorted(FIRMWARE.rglob("*")):
-        if p.is_file() and p.suffix in (".c", ".h"):
-            h.update(str(p.relative_to(FIRMWARE)).encode())
-            h.update(p.read_bytes())
-    h.update(" ".join(CFLAGS).encode())
-    return h.hexdigest()[:16]
+    files = [p for p in FIRMWARE.rglob("*") if p.is_file() and p.suffix in (".c", ".h")]
+    return source_hash(files, FIRMWARE, CFLAGS)
 
 
 def cache_dir() -> Path:
-    base = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
-    return Path(base) / "rwbr" / "firmware"
+    return native.cache_dir("firmware")
 
 
 def build(out: Path | None = None) -> Path:
     """Compile firmware/ into a shared library (cached by source hash); returns its path."""
-    if shutil.which("gcc") is None:
-        raise FileNotFoundError("gcc is needed to build the board's C library (firmware/)")
     lib = out or cache_dir() / f"librwbr_board-{_source_hash()}.so"
-    if lib.exists() and out is None:
-        return lib
-    lib.parent.mkdir(parents=True, exist_ok=True)
-    with tempfile.NamedTemporaryFile(dir=lib.parent, suffix=".so", delete=False) as tmp:
-        tmp_path = Path(tmp.name)
-    cmd = ["gcc", *CFLAGS, "-shared", f"-I{FIRMWARE}", "-o", str(tmp_path)]
-    cmd += [str(FIRMWARE / s) for s in SOURCES] + ["-lm"]
-    res = subprocess.run(cmd, capture_output=True, text=True)
-    if res.returncode != 0:
-        tmp_path.unlink(missing_ok=True)
-        raise RuntimeError(f"gcc failed:\n{res.stderr}")
-    os.replace(tmp_path, lib)  # atomic: parallel builders never load a half-written file
-    return lib
+    return build_shared([FIRMWARE / s for s in SOURCES], CFLAGS, lib, FIRMWARE, out is not None)
 
 
 class TsmcConfig(ct.Structure):

@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import math
 from collections import deque
-from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -60,6 +59,22 @@ def schedule_kappa(
     return lo + (hi - lo) * w
 
 
+@dataclass(frozen=True)
+class ScheduleOutputs:
+    """The schedules of many policies, one entry per policy: called with the envelope, the
+    correction lo + rise min(max((e - e0) / width, 0), 1) (the replay's kernel reads the
+    arrays)."""
+
+    lo: NDArray[np.float64]
+    rise: NDArray[np.float64]  # hi - lo
+    e0: NDArray[np.float64]
+    width: NDArray[np.float64]  # e1 - e0
+
+    def __call__(self, env_sqrt: NDArray[np.float64]) -> NDArray[np.float64]:
+        mx, mn = np.maximum, np.minimum
+        return self.lo + self.rise * mn(mx((env_sqrt - self.e0) / self.width, 0.0), 1.0)
+
+
 class ScheduleFamily:
     """The candidate policies theta = (lo, hi, e0, e1) and their output."""
 
@@ -93,19 +108,11 @@ class ScheduleFamily:
         out = schedule_kappa(np.asarray(env_sqrt), th[:, 0], th[:, 1], th[:, 2], th[:, 3])
         return out if theta.ndim == 2 else out[0]
 
-    def outputs(
-        self, theta: NDArray[np.float64]
-    ) -> Callable[[NDArray[np.float64]], NDArray[np.float64]]:
+    def outputs(self, theta: NDArray[np.float64]) -> ScheduleOutputs:
         """The correction of every policy (rows of ``theta``) as a function of the envelope
         (one entry per row): what the critic's replay applies, columns bound once."""
         lo, hi, e0, e1 = (np.array(theta[:, i]) for i in range(4))
-        width, rise = e1 - e0, hi - lo  # schedule_kappa's, computed once
-        maximum, minimum = np.maximum, np.minimum
-
-        def out(env_sqrt: NDArray[np.float64]) -> NDArray[np.float64]:
-            return lo + rise * minimum(maximum((env_sqrt - e0) / width, 0.0), 1.0)
-
-        return out
+        return ScheduleOutputs(lo, hi - lo, e0, e1 - e0)  # schedule_kappa's, computed once
 
     def distinct(self, theta: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """The rows of ``theta`` that give different outputs, and for each row of ``theta`` the

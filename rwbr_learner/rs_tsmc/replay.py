@@ -43,6 +43,7 @@ from rwbr_common.model import RwbrParams
 from rwbr_common.run_settings import COST, FALL_ANGLE
 from rwbr_control.tsmc import TsmcGains, sliding_law
 from rwbr_learner.headroom import margin_floor, torque_margin
+from rwbr_learner.rs_tsmc.replay_native import prepare
 from rwbr_sim.actuator import ActuatorLimits
 from rwbr_sim.elementwise import ARRAY
 
@@ -221,7 +222,10 @@ class ReplayRun:
     states (rectangle rule per period); a candidate whose |x1| passes ``fall_angle`` costs
     infinity."""
 
-    def __init__(self, model: ReplayModel) -> None:
+    def __init__(self, model: ReplayModel, native: bool = True) -> None:
+        """``native``: advance with the C kernel where it covers the model
+        (:mod:`rwbr_learner.rs_tsmc.replay_native`; the same results to the last bit), else
+        with the numpy loop of :meth:`advance_numpy`."""
         self.model = model
         c = model.policies.count
         w = model.window
@@ -236,6 +240,7 @@ class ReplayRun:
         self.peak = np.zeros(c)
         self.pending: np.ndarray | None = None
         self.k = 0
+        self.native = prepare(model, self) if native else None
 
     @property
     def done(self) -> bool:
@@ -257,7 +262,16 @@ class ReplayRun:
         return out
 
     def advance(self, steps: int) -> None:
-        """Replay the next ``steps`` control periods."""
+        """Replay the next ``steps`` control periods (with the C kernel if it was bound)."""
+        if self.native is None:
+            self.advance_numpy(steps)
+            return
+        end = min(len(self.d), self.k + steps)
+        self.native.advance(self.k, end)
+        self.k = end
+
+    def advance_numpy(self, steps: int) -> None:
+        """Replay the next ``steps`` control periods in numpy (the kernel's reference)."""
         m = self.model
         w, pol, loop = m.window, m.policies, m.loop
         g, dt, every, ea = loop.gains, w.dt, w.every, pol.env_alpha

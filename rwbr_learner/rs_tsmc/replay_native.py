@@ -1,0 +1,203 @@
+"""The replay's C kernel (``replay_kernel.c``): :meth:`ReplayRun.advance
+<rwbr_learner.rs_tsmc.replay.ReplayRun.advance>` for the standard model, equal to the numpy loop
+to the last bit and several times faster (the numpy loop spends most of a step in the overhead
+of its ~60 array operations; the kernel's time is its sin, cos and pow).
+
+:func:`prepare` returns a :class:`NativeRun` for a model the kernel covers: the actor's
+:class:`~rwbr_learner.rs_tsmc.actor.ScheduleOutputs`, the plant terms
+:class:`~rwbr_learner.rs_tsmc.replay.InputGain`, ``GravityMismatch``, ``HoldDrift`` and the
+``MotorEnvelope``, the shield's floor and headroom floor. Anything else (a term of a user's own),
+no gcc, or ``RWBR_REPLAY_KERNEL=0`` in the environment: None, and the numpy loop runs. The
+library is built once per source hash into ``~/.cache/rwbr/replay`` (rwbr_common.native).
+Tests: tests/core/test_replay_kernel.py.
+"""
+
+from __future__ import annotations
+
+import ctypes as ct
+import os
+from functools import cache
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from rwbr_common.native import build_shared, cache_dir, source_hash
+from rwbr_learner.rs_tsmc.actor import ScheduleOutputs
+
+if TYPE_CHECKING:
+    from rwbr_learner.rs_tsmc.replay import ReplayModel, ReplayRun
+
+SOURCE = Path(__file__).with_name("replay_kernel.c")
+CFLAGS = ("-std=c99", "-O2", "-Wall", "-Wextra", "-Werror", "-ffp-contract=off", "-fPIC")
+
+
+def _term_codes() -> dict[type, int]:
+    """The kernel's code of each plant term it knows (replay_kernel.c's TERM_*); exact types, so
+    a user's subclass runs in the numpy loop."""
+    from rwbr_learner.rs_tsmc.replay import GravityMismatch, HoldDrift, InputGain, MotorEnvelope
+
+    return {InputGain: 1, GravityMismatch: 2, HoldDrift: 3, MotorEnvelope: 4}
+
+
+_D = ct.c_double
+_PD = ct.POINTER(ct.c_double)
+_PI = ct.POINTER(ct.c_int32)
+
+
+class _Args(ct.Structure):
+    _fields_ = [
+        *((n, _D) for n in ("alpha0", "beta0", "alpha1", "beta1", "r0", "r1", "x1_floor")),
+        *((n, _D) for n in ("q1w", "q2w", "r", "dt")),
+        ("every", ct.c_int32),
+        *((n, _PD) for n in ("lo", "rise", "e0", "width")),
+        ("env_alpha", _D),
+        ("n_floor", ct.c_int32),
+        *((n, _PD) for n in ("floor_x", "floor_k", "shift")),
+        ("has_headroom", ct.c_int32),
+        *((n, _D) for n in ("band0", "band1", "k_lo", "k_hi")),
+        ("d", _PD),
+        ("n_terms", ct.c_int32),
+        ("terms", _PI),
+        *((n, _PD) for n in ("beta", "u_rec", "gamma", "sin_rec")),
+        ("hold_coef", _D),
+        ("hold_rec", _PD),
+        *((n, _D) for n in ("m_torque", "m_speed", "mg", "jm", "inv_i2")),
+        *((n, _PD) for n in ("m_x1", "m_x2", "m_u", "m_w", "m_phi_d", "m_tau")),
+    ]
+
+
+class _State(ct.Structure):
+    _fields_ = [
+        *((n, _PD) for n in ("x1", "x2", "env", "kap", "cost", "peak", "pending")),
+        ("has_pending", _PI),
+        *((n, _PD) for n in ("m_h", "m_w", "m_peak_w", "m_cuts")),
+    ]
+
+
+@cache
+def library() -> Any | None:
+    """The kernel (built if needed), or None without gcc or with ``RWBR_REPLAY_KERNEL=0``."""
+    if os.environ.get("RWBR_REPLAY_KERNEL", "1") == "0":
+        return None
+    lib_path = (
+        cache_dir("replay") / f"librwbr_replay-{source_hash([SOURCE], SOURCE.parent, CFLAGS)}.so"
+    )
+    try:
+        lib = ct.CDLL(str(build_shared([SOURCE], CFLAGS, lib_path)))
+    except (FileNotFoundError, RuntimeError, OSError):
+        return None
+    fn = lib.rwbr_replay_advance
+    fn.argtypes = [ct.POINTER(_Args), ct.POINTER(_State), ct.c_int32, ct.c_int32, ct.c_int32]
+    fn.restype = None
+    return fn
+
+
+def _arr(v: Any) -> np.ndarray:
+    return np.ascontiguousarray(v, dtype=np.float64)
+
+
+def _ptr(a: np.ndarray | None) -> Any:
+    return None if a is None else a.ctypes.data_as(_PD)
+
+
+class NativeRun:
+    """The kernel's arguments for one replay, bound once; :meth:`advance` updates the run."""
+
+    def __init__(self, fn: Any, model: ReplayModel, run: ReplayRun) -> None:
+        self.fn = fn
+        self.run = run
+        pol, loop, win, g = model.policies, model.loop, model.window, model.loop.gains
+        sched = pol.kappa
+        assert isinstance(sched, ScheduleOutputs)
+        c = pol.count
+        self.keep: list[np.ndarray] = []  # every array the kernel points into
+
+        def keep(v: Any, n: int | None = None) -> np.ndarray:
+            a = _arr(v)
+            if n is not None:
+                a = np.broadcast_to(a, (n,)).copy()
+            self.keep.append(a)
+            return a
+
+        a = _Args()
+        a.alpha0, a.beta0, a.alpha1, a.beta1 = g.alpha0, g.beta0, g.alpha1, g.beta1
+        a.r0, a.r1, a.x1_floor = g.q0 / g.p0, g.q1 / g.p1, g.x1_floor
+        a.q1w, a.q2w = loop.q_diag
+        a.r, a.dt, a.every = loop.r, win.dt, win.every
+        a.lo, a.rise, a.e0, a.width = (
+            _ptr(keep(x, c)) for x in (sched.lo, sched.rise, sched.e0, sched.width)
+        )
+        a.env_alpha = pol.env_alpha
+        if pol.floor is not None:
+            a.n_floor = len(pol.floor[0])
+            a.floor_x, a.floor_k = _ptr(keep(pol.floor[0])), _ptr(keep(pol.floor[1]))
+            a.shift = _ptr(None if run.shift is None else keep(run.shift))
+        if pol.headroom is not None:
+            (a.band0, a.band1), a.k_lo, a.k_hi = pol.headroom
+            a.has_headroom = 1
+        a.d = _ptr(keep(run.d))
+        from rwbr_learner.rs_tsmc.replay import GravityMismatch, HoldDrift, InputGain
+
+        terms = [*model.plant, *([model.motor] if model.motor is not None else [])]
+        known = _term_codes()
+        codes = np.array([known[type(t)] for t in terms], dtype=np.int32)
+        self.codes = codes  # kept alive while the kernel points into it
+        a.n_terms, a.terms = len(codes), codes.ctypes.data_as(_PI)
+        for t in model.plant:
+            if isinstance(t, InputGain):
+                a.beta, a.u_rec = _ptr(keep(t.beta, c)), _ptr(keep(t.u_rec))
+            elif isinstance(t, GravityMismatch):
+                a.gamma, a.sin_rec = _ptr(keep(t.gamma, c)), _ptr(keep(t.sin_rec))
+            elif isinstance(t, HoldDrift):
+                a.hold_coef, a.hold_rec = t.coefficient, _ptr(keep(t.rec))
+        self.motor = model.motor
+        if self.motor is not None:
+            m = self.motor
+            a.m_torque, a.m_speed = m.motor.max_torque, m.motor.max_wheel_speed
+            a.mg, a.jm, a.inv_i2 = m.mg, m.jm, m.inv_i2
+            a.m_x1, a.m_x2, a.m_u, a.m_w, a.m_phi_d, a.m_tau = (
+                _ptr(keep(m.rec[k])) for k in ("x1", "x2", "u", "w", "phi_d", "tau")
+            )
+            for name in ("h", "w", "peak_w", "cuts"):
+                setattr(m, name, _arr(getattr(m, name)).copy())
+        self.args = a
+        self.has_pending = np.zeros(1, dtype=np.int32)
+        self.pending = np.zeros(c)
+
+    def advance(self, k0: int, k1: int) -> None:
+        """Replay steps ``k0 <= k < k1`` of the run's columns, in place."""
+        run, m = self.run, self.motor
+        for name in ("x1", "x2", "env", "kap", "cost", "peak"):
+            setattr(run, name, _arr(getattr(run, name)).copy())
+        if run.pending is not None:
+            self.pending[:] = run.pending
+        self.has_pending[0] = run.pending is not None
+        st = _State()
+        st.x1, st.x2, st.env, st.kap = _ptr(run.x1), _ptr(run.x2), _ptr(run.env), _ptr(run.kap)
+        st.cost, st.peak, st.pending = _ptr(run.cost), _ptr(run.peak), _ptr(self.pending)
+        st.has_pending = self.has_pending.ctypes.data_as(_PI)
+        if m is not None:
+            st.m_h, st.m_w, st.m_peak_w, st.m_cuts = (
+                _ptr(m.h),
+                _ptr(m.w),
+                _ptr(m.peak_w),
+                _ptr(m.cuts),
+            )
+        self.fn(ct.byref(self.args), ct.byref(st), len(run.x1), k0, k1)
+        run.pending = self.pending.copy() if self.has_pending[0] else None
+        if m is not None:
+            m.steps += k1 - k0
+
+
+def prepare(model: ReplayModel, run: ReplayRun) -> NativeRun | None:
+    """The kernel bound to ``model`` if it covers it (module docstring), else None."""
+    if not isinstance(model.policies.kappa, ScheduleOutputs):
+        return None
+    known = _term_codes()
+    if any(known.get(type(t)) not in (1, 2, 3) for t in model.plant):
+        return None
+    if model.policies.floor is not None and len(model.policies.floor[0]) < 2:
+        return None
+    fn = library()
+    return None if fn is None else NativeRun(fn, model, run)
