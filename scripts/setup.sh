@@ -10,4 +10,7 @@ fi
 .venv/bin/python -m pip install -q --upgrade pip
 .venv/bin/python -m pip install -q -r requirements.txt
 .venv/bin/python -m pip install -q --no-deps -e .
+# the learner's replay kernel (C, gcc) built now rather than at the first learner's start
+.venv/bin/python -c "from rwbr_learner.rs_tsmc.replay_native import library
+print('replay kernel:', 'built' if library() else 'not built (no gcc?): the numpy loop runs')"
 echo "rwbr is set up in $(pwd)/.venv"

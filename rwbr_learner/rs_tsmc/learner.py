@@ -37,6 +37,7 @@ from rwbr_learner.rs_tsmc.config import RsTsmcConfig
 from rwbr_learner.rs_tsmc.critic import CriticJob, ReplayCritic, Window
 from rwbr_learner.rs_tsmc.paper_critic import fit_paper_critic
 from rwbr_learner.rs_tsmc.replay import ClosedLoop
+from rwbr_learner.rs_tsmc.replay_native import library
 from rwbr_learner.rs_tsmc.selector import Selector
 from rwbr_learner.rs_tsmc.shield import SafetyShield
 from rwbr_sim.actuator import ActuatorLimits
@@ -120,6 +121,7 @@ class RsTsmcLearner(LearnerBase):
         self.critic = ReplayCritic(cfg.critic, loop, nominal, cfg.lean_x1, motor)
         self.selector = Selector(cfg.selector, self.family, cfg.lean_x1)
         self.shield = SafetyShield(cfg.shield, bounds, dt, cfg.window, motor, nominal.M * nominal.g)
+        library()  # the replay's C kernel built (once, cached) now, not in a real-time tick
         super().__init__(gains=gains, bounds=bounds, q_diag=q_diag, r=r, dt=dt)
 
     # --- Learner protocol -----------------------------------------------------------------
