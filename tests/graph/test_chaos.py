@@ -31,7 +31,8 @@ def chaos(tmp_path_factory):
     tmp = tmp_path_factory.mktemp("chaos")
     out = tmp / "chaos.json"
     cmd = [sys.executable, "-m", "rwbr_tools.cli", "chaos", "--json", str(out),
-           "--loss-window", "4", "--duration", "2", "--keep-logs", str(tmp / "logs")]  # fmt: skip
+           "--loss-window", "4", "--cut-window", "2", "--duration", "2",
+           "--keep-logs", str(tmp / "logs")]  # fmt: skip
     res = subprocess.run(
         cmd, env=ros_env(tmp), cwd=REPO_ROOT, capture_output=True, text=True, timeout=400
     )
