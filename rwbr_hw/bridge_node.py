@@ -277,7 +277,8 @@ class HilBridge(Node):
         self.board_records.new_session()
         self._heartbeat()  # the rebooted board learns at once that the PC is there
         self.get_logger().warn(
-            f"board session {old_boot:#010x} -> {boot:#010x} (reboot or clock step): re-synced "
+            f"board session {old_boot:#010x} -> {boot:#010x} (reboot or clock step, "
+            f"by {self.receiver.tracker.last_resync_rule}): re-synced "
             f"{ev.figure * 1e3:.1f} ms after its first sample, "
             f"{self.health.last_resync_gap * 1e3:.1f} ms without state"
         )

@@ -101,6 +101,9 @@ class SessionTracker:
     seq_count: int = 0  # the newest accepted sequence number, unwrapped
     missing: set[int] = field(default_factory=set)  # unwrapped numbers counted missing
     resyncs: int = 0
+    #: which rule refused the sample that confirmed the new session at the last re-sync:
+    #: other_boot, step_back (same boot, clock stepped back) or lead (same boot, clock ahead)
+    last_resync_rule: str = ""
     candidates: list[_Chain] = field(default_factory=list)
     kinds_last_t: dict[str, int] = field(default_factory=dict)
 
@@ -108,8 +111,9 @@ class SessionTracker:
         dt_board = (t_us - last_t) * 1000
         return dt_board > 0 and dt_board <= (rx_ns - last_rx) + self.max_lead_s * 1e9
 
-    def _feed_candidate(self, boot_id: int, t_us: int, rx_ns: int) -> bool:
-        """Extend the candidate chain this sample fits (or start one); True on a re-sync."""
+    def _feed_candidate(self, boot_id: int, t_us: int, rx_ns: int, rule: str) -> bool:
+        """Extend the candidate chain this sample fits (or start one); True on a re-sync.
+        ``rule``: why the session refused the sample (kept as ``last_resync_rule``)."""
         for c in self.candidates:
             if c.boot_id == boot_id and self._consistent(t_us, rx_ns, c.t_us, c.rx_ns):
                 c.n += 1
@@ -123,6 +127,7 @@ class SessionTracker:
         if c.n < self.confirm:
             return False
         self.resyncs += self.boot_id is not None
+        self.last_resync_rule = rule
         self.boot_id = boot_id
         self.last_t_us, self.last_rx_ns = t_us, rx_ns
         self.min_offset_ns = None
@@ -136,19 +141,19 @@ class SessionTracker:
         """Judge a state sample (board time ``t_us``, received at ``rx_ns``, MAVLink ``seq``)."""
         resynced = False
         if boot_id != self.boot_id:
-            if not self._feed_candidate(boot_id, t_us, rx_ns):
+            if not self._feed_candidate(boot_id, t_us, rx_ns, "other_boot"):
                 return Verdict(False, "other_boot" if self.boot_id is not None else "syncing")
             resynced = True
         elif t_us <= self.last_t_us:
             if (self.last_t_us - t_us) * 1e-6 > self.max_step_back_s:
-                if not self._feed_candidate(boot_id, t_us, rx_ns):
+                if not self._feed_candidate(boot_id, t_us, rx_ns, "step_back"):
                     return Verdict(False, "clock_step")
                 resynced = True
             else:
                 self.count_late(seq)
                 return Verdict(False, "out_of_order")
         elif not self._consistent(t_us, rx_ns, self.last_t_us, self.last_rx_ns):
-            if not self._feed_candidate(boot_id, t_us, rx_ns):
+            if not self._feed_candidate(boot_id, t_us, rx_ns, "lead"):
                 return Verdict(False, "clock_step")
             resynced = True
         offset = rx_ns - t_us * 1000

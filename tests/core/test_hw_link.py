@@ -228,12 +228,15 @@ def test_resync_after_reboot_and_after_clock_step():
     v = _feed(tr, 8, 0, 100 * MS, 3)  # rebooted: new boot id, clock from 0
     assert [x.reason for x in v[:2]] == ["other_boot"] * 2
     assert v[2].accepted and v[2].resynced and tr.boot_id == 8 and tr.resyncs == 1
+    assert tr.last_resync_rule == "other_boot"  # the rule the bridge's log names
     # the same boot id, clock stepped ahead by 10 s, then back by 10 s
     v = _feed(tr, 8, 10_000_000, 200 * MS, 5, seq0=10)
     assert [x.reason for x in v[:2]] == ["clock_step"] * 2
     assert v[2].resynced and tr.resyncs == 2 and all(x.accepted for x in v[2:])
+    assert tr.last_resync_rule == "lead"
     v = _feed(tr, 8, 5000, 300 * MS, 3, seq0=20)
     assert v[2].accepted and v[2].resynced and tr.resyncs == 3
+    assert tr.last_resync_rule == "step_back"
 
 
 def test_loss_counting_with_reordering():

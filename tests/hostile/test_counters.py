@@ -58,8 +58,8 @@ def test_frames_lost_is_never_negative_with_injected_frames(seed, loss, injected
             tr.state(7, t_us, rx + rng.randint(0, 3 * MS), i % 256)
         if inject and rng.random() < 0.2:  # a frame of the session's boot, refused by it
             seq, kind = inject.pop()
-            if kind == "past":
-                tr.state(7, max(0, t_us - rng.randint(1, 200_000)), rx, seq)
+            if kind == "past":  # at or before the session's newest time: refused as late
+                tr.state(7, max(0, tr.last_t_us - rng.randint(0, 200_000)), rx, seq)
             elif kind == "future":
                 tr.state(7, t_us + rng.randint(10**6, 10**9), rx, seq)
             else:
