@@ -113,10 +113,17 @@ class NativeRun:
         c = pol.count
         self.keep: list[np.ndarray] = []  # every array the kernel points into
 
+        steps = len(run.d)
+
         def keep(v: Any, n: int | None = None) -> np.ndarray:
+            """``v`` as a float64 array the kernel may point into: one entry per column
+            (``n``, a scalar broadcast) or at least one per step (the kernel indexes it by
+            step: a shorter one would be read past its end, so it is refused)."""
             a = _arr(v)
             if n is not None:
                 a = np.broadcast_to(a, (n,)).copy()
+            elif a.ndim != 1 or len(a) < steps:
+                raise ValueError(f"a per-step array of the replay has {a.shape}, needs {steps}")
             self.keep.append(a)
             return a
 
@@ -131,7 +138,11 @@ class NativeRun:
         a.env_alpha = pol.env_alpha
         if pol.floor is not None:
             a.n_floor = len(pol.floor[0])
-            a.floor_x, a.floor_k = _ptr(keep(pol.floor[0])), _ptr(keep(pol.floor[1]))
+            fx, fk = _arr(pol.floor[0]), _arr(pol.floor[1])
+            if fx.shape != fk.shape or fx.ndim != 1:
+                raise ValueError(f"the floor's points do not pair: {fx.shape}, {fk.shape}")
+            self.keep += [fx, fk]
+            a.floor_x, a.floor_k = _ptr(fx), _ptr(fk)
             a.shift = _ptr(None if run.shift is None else keep(run.shift))
         if pol.headroom is not None:
             (a.band0, a.band1), a.k_lo, a.k_hi = pol.headroom
@@ -159,8 +170,8 @@ class NativeRun:
             a.m_x1, a.m_x2, a.m_u, a.m_w, a.m_phi_d, a.m_tau = (
                 _ptr(keep(m.rec[k])) for k in ("x1", "x2", "u", "w", "phi_d", "tau")
             )
-            for name in ("h", "w", "peak_w", "cuts"):
-                setattr(m, name, _arr(getattr(m, name)).copy())
+            for name in ("h", "w", "peak_w", "cuts"):  # the motor's state, one per column
+                setattr(m, name, np.broadcast_to(_arr(getattr(m, name)), (c,)).copy())
         self.args = a
         self.has_pending = np.zeros(1, dtype=np.int32)
         self.pending = np.zeros(c)

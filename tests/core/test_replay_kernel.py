@@ -107,3 +107,14 @@ def test_the_kernel_can_be_switched_off():
         check=True,
     )
     assert out.stdout.strip() == "True"
+
+
+def test_a_per_step_array_shorter_than_the_replay_is_refused_not_read_past(monkeypatch):
+    (m, *_) = _models(monkeypatch, EpisodeConfig(case=1, controller="rs-tsmc", duration=6.0))
+    gain = next(t for t in m.plant if isinstance(t, replay.InputGain))
+    short = dataclasses.replace(gain, u_rec=list(gain.u_rec)[:-5])
+    bad = dataclasses.replace(m, plant=tuple(short if t is gain else t for t in m.plant))
+    with pytest.raises(ValueError, match="per-step array"):
+        replay.ReplayRun(bad)
+    with pytest.raises(IndexError):  # the numpy loop refuses it too, when it gets there
+        replay.ReplayRun(bad, native=False).run()
