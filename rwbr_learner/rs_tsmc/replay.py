@@ -23,6 +23,11 @@ zero for the recorded policy (so the recorded policy replays exactly whatever th
 
 A term may keep state of its own (advanced in :meth:`ReplayTerm.rate`, called once per step in
 step order): an actuator envelope with the wheel speed it integrates is one more such term.
+
+:meth:`ReplayRun.advance` runs the C kernel of :mod:`rwbr_learner.rs_tsmc.replay_native` where
+it covers the model (these terms, the actor's schedules, the shield's floors), with the numpy
+loop's results to the last bit; :meth:`ReplayRun.advance_numpy` is that loop, the reference
+(``tests/core/test_replay_kernel.py``).
 Tests: ``tests/core/test_learner.py``
 (``test_replay_with_the_gravity_model_predicts_another_policy``,
 ``test_input_gain_hypotheses_replay_the_recorded_policy_exactly``,
