@@ -33,8 +33,12 @@ setup(
     version="0.1.0",
     packages=find_packages(exclude=["tests", "tests.*", "benchmarks"]),
     # the Fast DDS profile of a graph on one machine (rwbr_common/dds_transport.py) and the
-    # source of the replay kernel, built with gcc at first use (rwbr_learner/rs_tsmc/replay_native)
-    package_data={"rwbr_common": ["*.xml"], "rwbr_learner": ["rs_tsmc/*.c"]},
+    # sources of the replay and RK4 kernels, built with gcc at first use (replay_native, rk4_native)
+    package_data={
+        "rwbr_common": ["*.xml"],
+        "rwbr_learner": ["rs_tsmc/*.c"],
+        "rwbr_sim": ["*.c"],
+    },
     data_files=[
         ("share/ament_index/resource_index/packages", [f"resource/{PACKAGE}"]),
         (f"share/{PACKAGE}", ["package.xml"]),

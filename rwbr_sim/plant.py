@@ -30,6 +30,7 @@ from rwbr_common.run_settings import COST, FALL_ANGLE
 from rwbr_sim.actuator import ActuatorLimits
 from rwbr_sim.disturbance import Disturbance
 from rwbr_sim.elementwise import SCALAR, Num, Ops
+from rwbr_sim.rk4_native import rk4_hold_native
 
 
 @dataclass(frozen=True)
@@ -205,6 +206,7 @@ def rk4_hold(
     peak_w: Num,
     fell: Any,
     ops: Ops,
+    native: bool = True,
 ) -> tuple[tuple[Num, Num, Num, Num], Num, Num, Num, Any, MotorFigures]:
     """Eq. 1 under a torque command held for ``n`` RK4 steps of ``h`` (the zero-order hold).
 
@@ -217,7 +219,19 @@ def rk4_hold(
     once |phi| passes ``fall_angle`` at any step; the interval is still completed) and the motor's
     figures over the interval (each RK4 step holds the torque the motor delivers at the wheel
     speed of the step's start).
+
+    ``native``: with arrays, run the C kernel of :mod:`rwbr_sim.rk4_native` where it is at hand
+    (the same results to the last bit, tests/core/test_rk4_kernel.py; 6 times faster on a batch
+    of 18 plants); the loop below is the reference, and runs for floats, where the kernel's call
+    costs more than the loop.
     """
+    if native and ops is not SCALAR:
+        fast = rk4_hold_native(
+            state, tau_cmd, dd, d2, n, h, coeffs, q_diag, fall_angle, limits, peak_w, fell, False
+        )  # fmt: skip
+        if fast is not None:
+            s, tau_f, cost_f, peak_f, fell_f, figs = fast
+            return s, tau_f, cost_f, peak_f, fell_f, MotorFigures(*figs)
     mg, jm, inv_i2 = coeffs
     q1, q2 = q_diag
     sin, maximum = ops.sin, ops.maximum

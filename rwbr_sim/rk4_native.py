@@ -1,0 +1,135 @@
+"""The plant's RK4 in C (``rk4_kernel.c``): :func:`rwbr_sim.plant.rk4_hold` for floats and for
+arrays, equal to its Python loop to the last bit. ``rk4_hold`` runs it for arrays (BatchPlant),
+where the loop spends a period's 20 RK4 steps in the overhead of ~40 array operations each (6
+times faster on a batch of 18 plants); for one plant's floats this call costs more than the
+loop, which stays.
+
+:func:`rk4_hold_native` returns None where the kernel is not at hand (no gcc, or
+``RWBR_RK4_KERNEL=0`` in the environment), and the Python loop runs. The library is built once
+per source hash into ``~/.cache/rwbr/rk4`` (rwbr_common.native). Tests:
+tests/core/test_rk4_kernel.py.
+"""
+
+from __future__ import annotations
+
+import ctypes as ct
+import os
+from collections.abc import Sequence
+from functools import cache
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from rwbr_common.native import build_shared, cache_dir, source_hash
+from rwbr_sim.actuator import ActuatorLimits
+
+SOURCE = Path(__file__).with_name("rk4_kernel.c")
+CFLAGS = ("-std=c99", "-O2", "-Wall", "-Wextra", "-Werror", "-ffp-contract=off", "-fPIC")
+
+_D = ct.c_double
+_I = ct.c_int32
+_PD = ct.POINTER(ct.c_double)
+_PI = ct.POINTER(ct.c_int32)
+
+
+class _Args(ct.Structure):
+    _fields_ = [
+        ("plants", _I),
+        ("n", _I),
+        ("h", _D),
+        ("dd", _PD),
+        ("dd_per_plant", _I),
+        ("d2", _PD),
+        *((n, _PD) for n in ("mg", "jm", "inv_i2")),
+        *((n, _D) for n in ("q1", "q2", "fall_angle")),
+        ("limited", _I),
+        *((n, _D) for n in ("t_stall", "w0", "cc")),
+    ]
+
+
+class _State(ct.Structure):
+    _fields_ = [
+        *((n, _PD) for n in ("phi", "phid", "th", "thd", "tau_cmd", "peak_w")),
+        ("fell", _PI),
+        *((n, _PD) for n in ("tau", "cost", "energy", "tau_sq", "t_tlim", "t_wlim")),
+    ]
+
+
+@cache
+def library() -> Any | None:
+    """The kernel (built if needed), or None without gcc or with ``RWBR_RK4_KERNEL=0``."""
+    if os.environ.get("RWBR_RK4_KERNEL", "1") == "0":
+        return None
+    digest = source_hash([SOURCE], SOURCE.parent, CFLAGS)
+    try:
+        lib = ct.CDLL(
+            str(build_shared([SOURCE], CFLAGS, cache_dir("rk4") / f"librwbr_rk4-{digest}.so"))
+        )
+    except (FileNotFoundError, RuntimeError, OSError):
+        return None
+    fn = lib.rwbr_rk4_hold
+    fn.argtypes = [ct.POINTER(_Args), ct.POINTER(_State)]
+    fn.restype = None
+    return fn
+
+
+def _col(v: Any, n: int) -> np.ndarray:
+    return np.ascontiguousarray(np.broadcast_to(np.asarray(v, dtype=np.float64), (n,)))
+
+
+def _p(a: np.ndarray) -> Any:
+    return a.ctypes.data_as(_PD)
+
+
+def rk4_hold_native(
+    state: Sequence[Any],
+    tau_cmd: Any,
+    dd: Any,
+    d2: Sequence[Any],
+    n: int,
+    h: float,
+    coeffs: Sequence[Any],
+    q_diag: tuple[float, float],
+    fall_angle: float,
+    limits: ActuatorLimits,
+    peak_w: Any,
+    fell: Any,
+    scalar: bool,
+) -> tuple[Any, ...] | None:
+    """:func:`rwbr_sim.plant.rk4_hold`'s result from the kernel, as floats (``scalar``) or as
+    arrays (one entry per plant); None without the kernel. The state and the per-stage inputs
+    are checked for their sizes before the kernel reads them."""
+    fn = library()
+    if fn is None:
+        return None
+    size = 1 if scalar else int(np.size(tau_cmd))
+    cols = [_col(v, size).copy() for v in state]
+    ddv = np.ascontiguousarray(dd, dtype=np.float64)
+    d2v = np.ascontiguousarray(d2, dtype=np.float64)
+    stages = 2 * n + 1
+    per_plant = ddv.ndim == 2
+    if d2v.shape != (stages,) or ddv.shape not in ((stages,), (stages, size)):
+        raise ValueError(
+            f"rk4: {stages} stages of d1 - d2 and d2 needed, got {ddv.shape}, {d2v.shape}"
+        )
+    tau_c = _col(tau_cmd, size)
+    mg, jm, inv_i2 = (_col(c, size) for c in coeffs)
+    pw = _col(peak_w, size).copy()
+    fl = np.ascontiguousarray(np.broadcast_to(np.asarray(fell, dtype=np.int32), (size,))).copy()
+    out = [np.empty(size) for _ in range(6)]
+    a = _Args(size, n, h, _p(ddv), int(per_plant), _p(d2v), _p(mg), _p(jm), _p(inv_i2))
+    a.q1, a.q2 = q_diag
+    a.fall_angle = fall_angle
+    a.limited = int(not limits.off)
+    a.t_stall, a.w0, a.cc = limits.max_torque, limits.max_wheel_speed, limits.copper_coeff
+    st = _State(*(_p(c) for c in cols), _p(tau_c), _p(pw), fl.ctypes.data_as(_PI))
+    st.tau, st.cost, st.energy, st.tau_sq, st.t_tlim, st.t_wlim = (_p(o) for o in out)
+    fn(ct.byref(a), ct.byref(st))
+    if scalar:
+        s = tuple(float(c[0]) for c in cols)
+        return (s, *(float(o[0]) for o in out[:2]), float(pw[0]), bool(fl[0]), out[2:])
+    figs: list[Any] = out[2:]
+    if limits.off:  # the loop leaves the limit times at the float 0.0 for the ideal motor
+        figs[2:] = [0.0, 0.0]
+    return (tuple(cols), out[0], out[1], pw, fl.astype(bool), figs)
