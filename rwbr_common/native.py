@@ -7,6 +7,7 @@ tests/core/test_hw_firmware.py."""
 
 from __future__ import annotations
 
+import ctypes as ct
 import hashlib
 import os
 import shutil
@@ -14,6 +15,10 @@ import subprocess
 import tempfile
 from collections.abc import Sequence
 from pathlib import Path
+
+#: the kernels' flags: C99, warnings as errors, and no fused multiply-add, so that a kernel's
+#: arithmetic rounds as its Python or numpy reference does
+KERNEL_CFLAGS = ("-std=c99", "-O2", "-Wall", "-Wextra", "-Werror", "-ffp-contract=off", "-fPIC")
 
 
 def cache_dir(kind: str) -> Path:
@@ -58,3 +63,17 @@ def build_shared(
         raise RuntimeError(f"gcc failed:\n{res.stderr}")
     os.replace(tmp_path, lib)  # atomic: parallel builders never load a half-written file
     return lib
+
+
+def load_kernel(source: Path, kind: str, switch: str) -> ct.CDLL | None:
+    """The kernel built from the one C file ``source`` (into ``cache_dir(kind)``, once per
+    source hash) and loaded; None if the environment variable ``switch`` is ``0``, without gcc,
+    or if it does not build or load (its Python loop runs then)."""
+    if os.environ.get(switch, "1") == "0":
+        return None
+    digest = source_hash([source], source.parent, KERNEL_CFLAGS)
+    lib = cache_dir(kind) / f"librwbr_{kind}-{digest}.so"
+    try:
+        return ct.CDLL(str(build_shared([source], KERNEL_CFLAGS, lib)))
+    except (FileNotFoundError, RuntimeError, OSError):
+        return None

@@ -13,7 +13,6 @@ tests/core/test_rk4_kernel.py.
 from __future__ import annotations
 
 import ctypes as ct
-import os
 from collections.abc import Sequence
 from functools import cache
 from pathlib import Path
@@ -21,11 +20,10 @@ from typing import Any
 
 import numpy as np
 
-from rwbr_common.native import build_shared, cache_dir, source_hash
+from rwbr_common.native import load_kernel
 from rwbr_sim.actuator import ActuatorLimits
 
 SOURCE = Path(__file__).with_name("rk4_kernel.c")
-CFLAGS = ("-std=c99", "-O2", "-Wall", "-Wextra", "-Werror", "-ffp-contract=off", "-fPIC")
 
 _D = ct.c_double
 _I = ct.c_int32
@@ -59,14 +57,8 @@ class _State(ct.Structure):
 @cache
 def library() -> Any | None:
     """The kernel (built if needed), or None without gcc or with ``RWBR_RK4_KERNEL=0``."""
-    if os.environ.get("RWBR_RK4_KERNEL", "1") == "0":
-        return None
-    digest = source_hash([SOURCE], SOURCE.parent, CFLAGS)
-    try:
-        lib = ct.CDLL(
-            str(build_shared([SOURCE], CFLAGS, cache_dir("rk4") / f"librwbr_rk4-{digest}.so"))
-        )
-    except (FileNotFoundError, RuntimeError, OSError):
+    lib = load_kernel(SOURCE, "rk4", "RWBR_RK4_KERNEL")
+    if lib is None:
         return None
     fn = lib.rwbr_rk4_hold
     fn.argtypes = [ct.POINTER(_Args), ct.POINTER(_State)]

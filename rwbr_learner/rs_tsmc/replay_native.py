@@ -15,21 +15,19 @@ Tests: tests/core/test_replay_kernel.py.
 from __future__ import annotations
 
 import ctypes as ct
-import os
 from functools import cache
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from rwbr_common.native import build_shared, cache_dir, source_hash
+from rwbr_common.native import load_kernel
 from rwbr_learner.rs_tsmc.actor import ScheduleOutputs
 
 if TYPE_CHECKING:
     from rwbr_learner.rs_tsmc.replay import ReplayModel, ReplayRun
 
 SOURCE = Path(__file__).with_name("replay_kernel.c")
-CFLAGS = ("-std=c99", "-O2", "-Wall", "-Wextra", "-Werror", "-ffp-contract=off", "-fPIC")
 
 
 def _term_codes() -> dict[type, int]:
@@ -78,14 +76,8 @@ class _State(ct.Structure):
 @cache
 def library() -> Any | None:
     """The kernel (built if needed), or None without gcc or with ``RWBR_REPLAY_KERNEL=0``."""
-    if os.environ.get("RWBR_REPLAY_KERNEL", "1") == "0":
-        return None
-    lib_path = (
-        cache_dir("replay") / f"librwbr_replay-{source_hash([SOURCE], SOURCE.parent, CFLAGS)}.so"
-    )
-    try:
-        lib = ct.CDLL(str(build_shared([SOURCE], CFLAGS, lib_path)))
-    except (FileNotFoundError, RuntimeError, OSError):
+    lib = load_kernel(SOURCE, "replay", "RWBR_REPLAY_KERNEL")
+    if lib is None:
         return None
     fn = lib.rwbr_replay_advance
     fn.argtypes = [ct.POINTER(_Args), ct.POINTER(_State), ct.c_int32, ct.c_int32, ct.c_int32]

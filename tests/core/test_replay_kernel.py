@@ -7,11 +7,10 @@ from __future__ import annotations
 
 import copy
 import dataclasses
-import subprocess
-import sys
 
 import numpy as np
 import pytest
+from kernel_helpers import library_is_off_with
 
 import rwbr_learner.rs_tsmc.replay as replay
 from rwbr_learner.rs_tsmc.replay_native import library
@@ -98,15 +97,7 @@ def test_a_term_the_kernel_does_not_know_runs_in_numpy(monkeypatch):
 
 
 def test_the_kernel_can_be_switched_off():
-    code = "from rwbr_learner.rs_tsmc.replay_native import library; print(library() is None)"
-    out = subprocess.run(
-        [sys.executable, "-c", code],
-        env={"RWBR_REPLAY_KERNEL": "0", "PATH": "/usr/bin:/bin"},
-        capture_output=True,
-        text=True,
-        check=True,
-    )
-    assert out.stdout.strip() == "True"
+    assert library_is_off_with("rwbr_learner.rs_tsmc.replay_native", "RWBR_REPLAY_KERNEL")
 
 
 def test_a_per_step_array_shorter_than_the_replay_is_refused_not_read_past(monkeypatch):

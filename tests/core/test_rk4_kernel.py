@@ -4,11 +4,9 @@ their limits, shared and per-plant disturbances, and a fall within the interval.
 
 from __future__ import annotations
 
-import subprocess
-import sys
-
 import numpy as np
 import pytest
+from kernel_helpers import library_is_off_with
 
 from rwbr_sim.actuator import PROFILES, ActuatorLimits
 from rwbr_sim.elementwise import ARRAY, SCALAR
@@ -80,12 +78,4 @@ def test_the_kernel_refuses_stages_of_the_wrong_size():
 
 
 def test_the_kernel_can_be_switched_off():
-    code = "from rwbr_sim.rk4_native import library; print(library() is None)"
-    out = subprocess.run(
-        [sys.executable, "-c", code],
-        env={"RWBR_RK4_KERNEL": "0", "PATH": "/usr/bin:/bin"},
-        capture_output=True,
-        text=True,
-        check=True,
-    )
-    assert out.stdout.strip() == "True"
+    assert library_is_off_with("rwbr_sim.rk4_native", "RWBR_RK4_KERNEL")
