@@ -1,6 +1,6 @@
 """C sources built with gcc into a shared library, cached by a hash of the sources and flags, and
 loaded with ctypes: the board's firmware (``rwbr_hw.firmware``), the learner's replay kernel
-(``rwbr_learner.rs_tsmc.replay_native``) and the batch plant's RK4 (``rwbr_sim.rk4_native``).
+(``rwbr_learner.rs_tsmc.replay_native``) and the plant's RK4 (``rwbr_sim.rk4_native``).
 Parallel builders never load a half-written file (the library is written under a temporary name
 and renamed). Tests: tests/core/test_replay_kernel.py, tests/core/test_rk4_kernel.py,
 tests/core/test_hw_firmware.py."""

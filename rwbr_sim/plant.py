@@ -220,14 +220,13 @@ def rk4_hold(
     figures over the interval (each RK4 step holds the torque the motor delivers at the wheel
     speed of the step's start).
 
-    ``native``: with arrays, run the C kernel of :mod:`rwbr_sim.rk4_native` where it is at hand
-    (the same results to the last bit, tests/core/test_rk4_kernel.py; 6 times faster on a batch
-    of 18 plants); the loop below is the reference, and runs for floats, where the kernel's call
-    costs more than the loop.
+    ``native``: run the C kernel of :mod:`rwbr_sim.rk4_native` where it is at hand (the same
+    results to the last bit, tests/core/test_rk4_kernel.py); the loop below is the reference.
     """
-    if native and ops is not SCALAR:
+    if native:
         fast = rk4_hold_native(
-            state, tau_cmd, dd, d2, n, h, coeffs, q_diag, fall_angle, limits, peak_w, fell, False
+            state, tau_cmd, dd, d2, n, h, coeffs, q_diag, fall_angle, limits, peak_w, fell,
+            ops is SCALAR,
         )  # fmt: skip
         if fast is not None:
             s, tau_f, cost_f, peak_f, fell_f, figs = fast

@@ -116,3 +116,16 @@ void rwbr_rk4_hold(const Rk4Args *a, Rk4State *st) {
         st->t_wlim[i] = t_wlim;
     }
 }
+
+/* One plant (RwbrPlant): the same step with plain arguments, so that a call from Python
+ * converts only the two stage lists. s[4]: the state in and out; out[6]: tau, cost, energy,
+ * tau_sq, t_tlim, t_wlim; io[0]: the running peak |theta_dot|; *fell in and out. */
+void rwbr_rk4_hold_1(double *s, double tau_cmd, const double *dd, const double *d2, int32_t n,
+                     double h, double mg, double jm, double inv_i2, double q1, double q2,
+                     double fall_angle, int32_t limited, double t_stall, double w0, double cc,
+                     double *peak_w, int32_t *fell, double *out) {
+    Rk4Args a = {1, n, h, dd, 0, d2, &mg, &jm, &inv_i2, q1, q2, fall_angle, limited, t_stall, w0, cc};
+    Rk4State st = {&s[0], &s[1], &s[2], &s[3], &tau_cmd, peak_w, fell,
+                   &out[0], &out[1], &out[2], &out[3], &out[4], &out[5]};
+    rwbr_rk4_hold(&a, &st);
+}

@@ -1,8 +1,8 @@
-"""The plant's RK4 in C (``rk4_kernel.c``): :func:`rwbr_sim.plant.rk4_hold` for floats and for
-arrays, equal to its Python loop to the last bit. ``rk4_hold`` runs it for arrays (BatchPlant),
-where the loop spends a period's 20 RK4 steps in the overhead of ~40 array operations each (6
-times faster on a batch of 18 plants); for one plant's floats this call costs more than the
-loop, which stays.
+"""The plant's RK4 in C (``rk4_kernel.c``): :func:`rwbr_sim.plant.rk4_hold` for one plant's
+floats (``rwbr_rk4_hold_1``, RwbrPlant and plant_sim) and for arrays (``rwbr_rk4_hold``,
+BatchPlant), equal to its Python loop to the last bit. The loop spends a period's 20 RK4 steps
+in the overhead of ~40 operations each: a TSMC episode takes 0.23 s instead of 0.38 s, a sizing
+batch of 18 plants 0.94 s instead of 5.5 s.
 
 :func:`rk4_hold_native` returns None where the kernel is not at hand (no gcc, or
 ``RWBR_RK4_KERNEL=0`` in the environment), and the Python loop runs. The library is built once
@@ -63,7 +63,10 @@ def library() -> Any | None:
     fn = lib.rwbr_rk4_hold
     fn.argtypes = [ct.POINTER(_Args), ct.POINTER(_State)]
     fn.restype = None
-    return fn
+    one = lib.rwbr_rk4_hold_1
+    one.argtypes = [_PD, _D, _PD, _PD, _I, *[_D] * 7, _I, _D, _D, _D, _PD, _PI, _PD]
+    one.restype = None
+    return fn, one
 
 
 def _col(v: Any, n: int) -> np.ndarray:
@@ -72,6 +75,37 @@ def _col(v: Any, n: int) -> np.ndarray:
 
 def _p(a: np.ndarray) -> Any:
     return a.ctypes.data_as(_PD)
+
+
+def _one(
+    one: Any,
+    state: Sequence[Any],
+    tau_cmd: float,
+    dd: Sequence[float],
+    d2: Sequence[float],
+    n: int,
+    h: float,
+    coeffs: Sequence[float],
+    q_diag: tuple[float, float],
+    fall_angle: float,
+    limits: ActuatorLimits,
+    peak_w: float,
+    fell: bool,
+) -> tuple[Any, ...]:
+    """One plant's floats through ``rwbr_rk4_hold_1``: only the stage lists are converted."""
+    stages = 2 * n + 1
+    if len(dd) != stages or len(d2) != stages:
+        raise ValueError(f"rk4: {stages} stages of d1 - d2 and d2 needed, got {len(dd)}, {len(d2)}")
+    arr = ct.c_double * stages
+    s = (ct.c_double * 4)(*state)
+    pw, fl, out = ct.c_double(peak_w), ct.c_int32(int(fell)), (ct.c_double * 6)()
+    mg, jm, inv_i2 = coeffs
+    q1, q2 = q_diag
+    one(s, tau_cmd, arr(*dd), arr(*d2), n, h, mg, jm, inv_i2, q1, q2, fall_angle,
+        int(not limits.off), limits.max_torque, limits.max_wheel_speed, limits.copper_coeff,
+        ct.byref(pw), ct.byref(fl), out)  # fmt: skip
+    figs = [out[2], out[3], out[4], out[5]]
+    return (s[0], s[1], s[2], s[3]), out[0], out[1], pw.value, bool(fl.value), figs
 
 
 def rk4_hold_native(
@@ -92,10 +126,15 @@ def rk4_hold_native(
     """:func:`rwbr_sim.plant.rk4_hold`'s result from the kernel, as floats (``scalar``) or as
     arrays (one entry per plant); None without the kernel. The state and the per-stage inputs
     are checked for their sizes before the kernel reads them."""
-    fn = library()
-    if fn is None:
+    lib = library()
+    if lib is None:
         return None
-    size = 1 if scalar else int(np.size(tau_cmd))
+    fn, one = lib
+    if scalar:
+        return _one(
+            one, state, tau_cmd, dd, d2, n, h, coeffs, q_diag, fall_angle, limits, peak_w, fell
+        )
+    size = int(np.size(tau_cmd))
     cols = [_col(v, size).copy() for v in state]
     ddv = np.ascontiguousarray(dd, dtype=np.float64)
     d2v = np.ascontiguousarray(d2, dtype=np.float64)
@@ -118,9 +157,6 @@ def rk4_hold_native(
     st = _State(*(_p(c) for c in cols), _p(tau_c), _p(pw), fl.ctypes.data_as(_PI))
     st.tau, st.cost, st.energy, st.tau_sq, st.t_tlim, st.t_wlim = (_p(o) for o in out)
     fn(ct.byref(a), ct.byref(st))
-    if scalar:
-        s = tuple(float(c[0]) for c in cols)
-        return (s, *(float(o[0]) for o in out[:2]), float(pw[0]), bool(fl[0]), out[2:])
     figs: list[Any] = out[2:]
     if limits.off:  # the loop leaves the limit times at the float 0.0 for the ideal motor
         figs[2:] = [0.0, 0.0]

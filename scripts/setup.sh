@@ -10,7 +10,7 @@ fi
 .venv/bin/python -m pip install -q --upgrade pip
 .venv/bin/python -m pip install -q -r requirements.txt
 .venv/bin/python -m pip install -q --no-deps -e .
-# the learner's replay kernel and the batch plant's RK4 (C, gcc) built now, not at first use
+# the learner's replay kernel and the plant's RK4 (C, gcc) built now, not at first use
 .venv/bin/python -c "from rwbr_learner.rs_tsmc import replay_native; from rwbr_sim import rk4_native
 for name, m in (('replay', replay_native), ('rk4', rk4_native)):
     print(name, 'kernel:', 'built' if m.library() else 'not built (no gcc?): the Python loop runs')"

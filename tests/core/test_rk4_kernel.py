@@ -1,5 +1,5 @@
 """The plant's RK4 in C (rwbr_sim/rk4_kernel.c) gives rk4_hold's Python loop results to the last
-bit: arrays (BatchPlant, where rk4_hold runs it) and floats, the ideal motor and real ones at
+bit: arrays (BatchPlant) and one plant's floats (RwbrPlant), the ideal motor and real ones at
 their limits, shared and per-plant disturbances, and a fall within the interval."""
 
 from __future__ import annotations
@@ -10,8 +10,8 @@ from kernel_helpers import library_is_off_with
 
 from rwbr_sim.actuator import PROFILES, ActuatorLimits
 from rwbr_sim.elementwise import ARRAY, SCALAR
-from rwbr_sim.plant import MotorFigures, rk4_hold
-from rwbr_sim.rk4_native import library, rk4_hold_native
+from rwbr_sim.plant import rk4_hold
+from rwbr_sim.rk4_native import library
 
 MOTORS = [PROFILES["ideal"], PROFILES["prototype"], ActuatorLimits(0.3, 80.0), ActuatorLimits(0.5)]
 
@@ -58,15 +58,14 @@ def test_kernel_equals_the_python_loop_bit_for_bit(motor):
             got = rk4_hold(state, tau, ddx, d2.tolist(), *args, 0.0, np.zeros(64, bool), ARRAY)
             _same(ref, got)
             assert got[4].any() and not got[4].all()  # some fall within the interval
-        for i in range(8):  # one plant, floats (RwbrPlant steps floats in the Python loop)
+        for i in range(8):  # one plant's floats, as RwbrPlant steps it
             s = [float(v[i]) for v in state]
             c = tuple(float(v[i]) for v in coeffs)
-            one = (n, h, c, (1.0, 1.0), 0.5, motor, 0.0, False)
-            ref = rk4_hold(s, float(tau[i]), dd[:, i].tolist(), d2.tolist(), *one, SCALAR)
-            got = rk4_hold_native(s, float(tau[i]), dd[:, i].tolist(), d2.tolist(), *one, True)
-            assert got is not None
-            figs = MotorFigures(*(float(f[0]) for f in got[-1]))
-            _same(ref, (*got[:-1], figs))
+            one = (n, h, c, (1.0, 1.0), 0.5, motor, 0.0, False, SCALAR)
+            stages = (float(tau[i]), dd[:, i].tolist(), d2.tolist())
+            ref = rk4_hold(s, *stages, *one, native=False)
+            got = rk4_hold(s, *stages, *one)
+            _same(ref, got)
             assert isinstance(got[1], float) and isinstance(got[4], bool)
             assert all(isinstance(v, float) for v in got[0])
 
