@@ -30,6 +30,7 @@ from rwbr_common.run_settings import COST, FALL_ANGLE
 from rwbr_sim.actuator import ActuatorLimits
 from rwbr_sim.disturbance import Disturbance
 from rwbr_sim.elementwise import SCALAR, Num, Ops
+from rwbr_sim.rk4_native import library as rk4_library
 from rwbr_sim.rk4_native import rk4_hold_native
 
 
@@ -101,6 +102,7 @@ class RwbrPlant:
         self.max_step = max_step
         self.fall_angle = fall_angle
         self.q_diag = q_diag
+        rk4_library()  # the RK4 kernel built (once, cached) now, not in plant_sim's first step
         self.t = 0.0
         self._s = list(astuple_state(state if state is not None else PlantState(0.1, 0.0)))
         self.fell = False
