@@ -5,9 +5,12 @@ The board stamps every frame with its time since boot ``t_us`` and a random ``bo
 each boot. The tracker follows one *session* (a boot id and its clock):
 
 - a state of the session is accepted if its board time is newer than the last accepted one, and
-  the board clock has not run ahead of the receiver's clock by more than ``max_lead_s`` since the
-  last accepted sample (a frame claiming a far-future time is refused: it cannot push the session
-  ahead of the real board and make its real samples look old);
+  the board clock has not run ahead of the receiver's clock by more than ``max_lead_s``: its
+  one-way offset (receipt minus board time) is at most ``max_lead_s`` below the smallest of the
+  session (a frame claiming a far-future time is refused: it cannot push the session ahead of
+  the real board and make its real samples look old). Measured against the session's offset,
+  not the last sample's, a burst that a stalled sender delivers at once, with a lost frame in
+  it, is not a clock step (tests/core/test_hw_link.py::test_a_late_burst_is_not_a_clock_step);
 - it is ``stale`` if its one-way age (receive minus board time, minus the smallest such offset of
   the session) exceeds ``state_timeout_s``;
 - samples of another boot id, or of the same one but stepped back by more than ``max_step_back_s``
@@ -111,6 +114,13 @@ class SessionTracker:
         dt_board = (t_us - last_t) * 1000
         return dt_board > 0 and dt_board <= (rx_ns - last_rx) + self.max_lead_s * 1e9
 
+    def _within_lead(self, t_us: int, rx_ns: int) -> bool:
+        """The board clock is not ahead of the receiver's by more than the lead (module
+        docstring); before the session has an offset, against the last accepted sample."""
+        if self.min_offset_ns is None:
+            return self._consistent(t_us, rx_ns, self.last_t_us, self.last_rx_ns)
+        return rx_ns - t_us * 1000 >= self.min_offset_ns - self.max_lead_s * 1e9
+
     def _feed_candidate(self, boot_id: int, t_us: int, rx_ns: int, rule: str) -> bool:
         """Extend the candidate chain this sample fits (or start one); True on a re-sync.
         ``rule``: why the session refused the sample (kept as ``last_resync_rule``)."""
@@ -152,7 +162,7 @@ class SessionTracker:
             else:
                 self.count_late(seq)
                 return Verdict(False, "out_of_order")
-        elif not self._consistent(t_us, rx_ns, self.last_t_us, self.last_rx_ns):
+        elif not self._within_lead(t_us, rx_ns):
             if not self._feed_candidate(boot_id, t_us, rx_ns, "lead"):
                 return Verdict(False, "clock_step")
             resynced = True

@@ -239,6 +239,22 @@ def test_resync_after_reboot_and_after_clock_step():
     assert tr.last_resync_rule == "step_back"
 
 
+def test_a_late_burst_is_not_a_clock_step():
+    """A 50 Hz stream whose sender stalls for 100 ms and then sends what it owes at once, with a
+    frame lost in the burst: no re-sync, every frame that arrived accepted (the check against the
+    last sample alone called the frame after the lost one a clock step)."""
+    tr = SessionTracker(confirm=3)
+    _feed(tr, 7, 0, 0, 10, period_us=20_000)  # 0..180 ms, received on time
+    burst_rx = 290 * MS  # frames of 200..280 ms arrive together at 290 ms; 220 ms is lost
+    burst = enumerate((200, 240, 260, 280))
+    verdicts = [tr.state(7, t * 1000, burst_rx + i * 10_000, 10 + i) for i, t in burst]
+    assert all(v.accepted for v in verdicts), [v.reason for v in verdicts]
+    assert tr.resyncs == 0
+    # a frame claiming to be 50 ms ahead of the receiver's clock is still refused
+    v = tr.state(7, 380_000, burst_rx + 50_000 + 10 * MS, 20)
+    assert not v.accepted and v.reason == "clock_step"
+
+
 def test_loss_counting_with_reordering():
     tr = SessionTracker()
     rng = random.Random(1)
