@@ -132,13 +132,16 @@ def run_node(
             return 2
         except KeyboardInterrupt:  # SIGINT while starting: stop as from the loop
             return 0
-        apply_rt_priority(schema.node, int(node.params.config.get("rt_priority", 0)))
-        executor = make_executor(node.params.config["executor"])
-        executor.add_node(node)
-        # Everything built at start-up is permanent: keep it out of the cyclic GC, whose full
-        # collections otherwise pause the loop for milliseconds.
-        gc.collect()
-        gc.freeze()
+        try:
+            apply_rt_priority(schema.node, int(node.params.config.get("rt_priority", 0)))
+            executor = make_executor(node.params.config["executor"])
+            executor.add_node(node)
+            # Everything built at start-up is permanent: keep it out of the cyclic GC, whose
+            # full collections otherwise pause the loop for milliseconds.
+            gc.collect()
+            gc.freeze()
+        except KeyboardInterrupt:  # SIGINT once the node is up but before the loop: the same
+            return 0  # clean stop (tests/nodes/test_node_lifecycle.py, signals)
         while rclpy.ok():
             try:
                 executor.spin_once(timeout_sec=0.1)
