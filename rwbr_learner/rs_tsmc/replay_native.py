@@ -167,30 +167,33 @@ class NativeRun:
         self.args = a
         self.has_pending = np.zeros(1, dtype=np.int32)
         self.pending = np.zeros(c)
-
-    def advance(self, k0: int, k1: int) -> None:
-        """Replay steps ``k0 <= k < k1`` of the run's columns, in place."""
-        run, m = self.run, self.motor
+        # the run's state, one float64 entry per column, which the kernel updates in place
         for name in ("x1", "x2", "env", "kap", "cost", "peak"):
-            setattr(run, name, _arr(getattr(run, name)).copy())
-        if run.pending is not None:
-            self.pending[:] = run.pending
-        self.has_pending[0] = run.pending is not None
+            setattr(run, name, np.broadcast_to(_arr(getattr(run, name)), (c,)).copy())
         st = _State()
         st.x1, st.x2, st.env, st.kap = _ptr(run.x1), _ptr(run.x2), _ptr(run.env), _ptr(run.kap)
         st.cost, st.peak, st.pending = _ptr(run.cost), _ptr(run.peak), _ptr(self.pending)
         st.has_pending = self.has_pending.ctypes.data_as(_PI)
-        if m is not None:
+        if self.motor is not None:
+            m = self.motor
             st.m_h, st.m_w, st.m_peak_w, st.m_cuts = (
                 _ptr(m.h),
                 _ptr(m.w),
                 _ptr(m.peak_w),
                 _ptr(m.cuts),
             )
-        self.fn(ct.byref(self.args), ct.byref(st), len(run.x1), k0, k1)
+        self.state = st
+
+    def advance(self, k0: int, k1: int) -> None:
+        """Replay steps ``k0 <= k < k1`` of the run's columns, in place."""
+        run = self.run
+        if run.pending is not None:
+            self.pending[:] = run.pending
+        self.has_pending[0] = run.pending is not None
+        self.fn(ct.byref(self.args), ct.byref(self.state), len(run.x1), k0, k1)
         run.pending = self.pending.copy() if self.has_pending[0] else None
-        if m is not None:
-            m.steps += k1 - k0
+        if self.motor is not None:
+            self.motor.steps += k1 - k0
 
 
 def prepare(model: ReplayModel, run: ReplayRun) -> NativeRun | None:
