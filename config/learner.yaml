@@ -7,6 +7,9 @@
         refit_period: 2.0
         warmup: 2.0
         eval_chunks: 4
+        lookahead:
+          steps: 40
+          rebuild: 50
         lean_x1: 0.1
         critic:
           tail: 2.0

@@ -18,6 +18,20 @@ from rwbr_learner.rs_tsmc.shield import ShieldConfig
 
 
 @dataclass(frozen=True)
+class LookaheadConfig:
+    """The look-ahead: the next evaluation's window replayed while its data come in."""
+
+    steps: int = 40  # control periods of each replay per learner tick (0: off)
+    rebuild: int = 50  # new samples before its models are built again on the data so far
+
+    def __post_init__(self) -> None:
+        if not (0 <= self.steps <= 100_000):
+            raise ValueError(f"steps must be in [0, 100000], got {self.steps!r}")
+        if not (1 <= self.rebuild <= 100_000):
+            raise ValueError(f"rebuild must be in [1, 100000], got {self.rebuild!r}")
+
+
+@dataclass(frozen=True)
 class RsTsmcConfig:
     """Settings of RS-TSMC: the iteration schedule and one group per part."""
 
@@ -25,6 +39,7 @@ class RsTsmcConfig:
     refit_period: float = 2.0  # s between two policy iterations (on its grid from t = 0)
     warmup: float = 2.0  # s of data before the first policy iteration
     eval_chunks: int = 4  # learner ticks one evaluation is spread over
+    lookahead: LookaheadConfig = field(default_factory=LookaheadConfig)
     lean_x1: float = 0.1  # rad: |x1| beyond which a sample counts as leaning (every part)
     critic: ReplayCriticConfig = field(default_factory=ReplayCriticConfig)
     actor: ActorConfig = field(default_factory=ActorConfig)

@@ -33,7 +33,7 @@ closed-loop data, ``test_gravity_fit_*``).
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -41,6 +41,7 @@ import numpy as np
 from rwbr_common.model import RwbrParams
 from rwbr_learner.checks import non_negative, positive
 from rwbr_learner.rs_tsmc.replay import (
+    BuildMemo,
     CandidatePolicies,
     ClosedLoop,
     GravityMismatch,
@@ -51,6 +52,7 @@ from rwbr_learner.rs_tsmc.replay import (
     ReplayModel,
     ReplayRun,
     ReplayTerm,
+    Steps,
 )
 from rwbr_sim.actuator import ActuatorLimits
 
@@ -185,6 +187,22 @@ def with_tail(per_step: np.ndarray, n_tail: int, m: int) -> np.ndarray:
     return np.concatenate((per_step, np.full(n_tail, float(np.mean(per_step[-m:])))))
 
 
+def final_median(dts: np.ndarray, more: int) -> float | None:
+    """The median of ``dts`` and ``more`` values not yet known, if it does not depend on them:
+    the entries of the sorted ``dts`` that the final median can fall on are all equal to the
+    bit (with the control period's float noise, the usual case); None otherwise."""
+    n = len(dts) + more
+    if more < 0 or len(dts) == 0:
+        return None
+    lo, hi = (n - 1) // 2, n // 2  # np.median's middle ranks of the final values
+    if hi >= len(dts):
+        return None
+    srt = np.sort(dts)
+    cand = srt[max(0, lo - more) : hi + 1]
+    first = cand[:1].view(np.int64)
+    return float(cand[0]) if bool(np.all(cand.view(np.int64) == first)) else None
+
+
 def relative_regret(costs: np.ndarray) -> np.ndarray:
     """Replayed cost of every candidate over the best one of the same replay (1 = the best;
     infinity for one that fell), so that windows of different disturbance weigh alike."""
@@ -218,41 +236,102 @@ class Evaluation:
 
 
 class CriticJob:
-    """One evaluation in progress, advanced in pieces over learner ticks."""
+    """One evaluation in progress, advanced in chunks over learner ticks: one replay per plant
+    hypothesis, each of every distinct candidate."""
 
     def __init__(
         self,
-        run: ReplayRun,
+        runs: list[ReplayRun],
         hypotheses: np.ndarray,
         n_betas: int,
         worst: bool,
         index: np.ndarray | None = None,
+        chunks: int = 1,
     ) -> None:
-        self.run = run
+        self.runs = runs  # per hypothesis (row of ``hypotheses``)
         self.hypotheses = hypotheses  # rows (beta, gamma)
         self.n_betas = n_betas
         self.worst = worst
         self.index = index  # per candidate, its replayed column (None: one column each)
+        steps = runs[0].steps if runs else 0
+        per_chunk = max(1, math.ceil(steps / chunks))
+        #: chunks to go: the evaluation is done after the same chunk, however far a run was
+        #: replayed before it started (:meth:`ReplayRun.rebase`), so the policy it selects
+        #: comes at the same tick
+        self.chunks_left = max(1, math.ceil(steps / per_chunk))
+
+    @property
+    def steps(self) -> int:
+        """Control periods in each replay."""
+        return self.runs[0].steps if self.runs else 0
 
     @property
     def done(self) -> bool:
-        return self.run.done
+        return self.chunks_left == 0
 
-    def advance(self, steps: int) -> None:
-        """Replay the next ``steps`` control periods."""
-        self.run.advance(steps)
+    def advance_chunk(self) -> None:
+        """Replay the next chunk: of what is left of each replay, its share of the chunks
+        left (all of it in the last one)."""
+        if self.chunks_left == 0:
+            return
+        for run in self.runs:
+            run.advance(math.ceil((run.steps - run.k) / self.chunks_left))
+        self.chunks_left -= 1
 
     def result(self) -> Evaluation:
         """The combined regrets (call when :attr:`done`): relative regret per hypothesis, then
         the input-gain hypotheses by mean (the worst with ``gain_hypotheses.worst``), then the
         gravity hypotheses by mean."""
-        costs = self.run.costs().reshape(len(self.hypotheses), -1)
+        costs = np.concatenate([run.costs() for run in self.runs]).reshape(len(self.hypotheses), -1)
         if self.index is not None:
             costs = costs[:, self.index]
         regret = np.array([relative_regret(c) for c in costs])
         by_g = regret.reshape(-1, self.n_betas, regret.shape[1])
         per_g = np.max(by_g, axis=1) if self.worst else np.mean(by_g, axis=1)
         return Evaluation(np.mean(per_g, axis=0), costs[0])
+
+
+@dataclass(frozen=True)
+class Candidates:
+    """What an evaluation replays on a window besides its data: the candidate policies (rows
+    of ``theta``), ``outputs(theta_rows)`` the replayed policy (the actor's
+    :meth:`~rwbr_learner.rs_tsmc.actor.ScheduleFamily.outputs`), ``distinct(theta_rows)`` the
+    rows that differ and where each row maps (the actor's
+    :meth:`~rwbr_learner.rs_tsmc.actor.ScheduleFamily.distinct`: each distinct policy is
+    replayed once), the envelope's weight and its value at the window's start, the learner's
+    period ``every_dt``, the shield's floor, ``floor_shift(t, n_tail)`` its moved floor per step
+    (:meth:`~rwbr_learner.rs_tsmc.shield.SafetyShield.floor_shift`) and ``headroom`` its
+    headroom floor (:meth:`~rwbr_learner.rs_tsmc.shield.SafetyShield.headroom`)."""
+
+    theta: np.ndarray
+    outputs: Callable[[np.ndarray], Callable[[np.ndarray], np.ndarray]]
+    distinct: Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]]
+    env_alpha: float
+    env_0: float
+    every_dt: float
+    floor: tuple[tuple[float, ...], tuple[float, ...]] | None = None
+    floor_shift: Callable[[np.ndarray, int], np.ndarray | None] | None = None
+    headroom: tuple[tuple[float, float], float, float] | None = None
+
+
+@dataclass(frozen=True)
+class WindowModels:
+    """The replay models of one window: one per plant hypothesis (row of ``hypotheses``)."""
+
+    models: list[ReplayModel]
+    hypotheses: np.ndarray
+    index: np.ndarray  # per candidate, its distinct column
+
+
+def hypothesis_key(model: ReplayModel) -> tuple[float, ...]:
+    """The plant hypothesis a model replays (its input-gain and gravity-mismatch values)."""
+    key: list[float] = []
+    for term in model.plant:
+        if isinstance(term, InputGain):
+            key.append(float(term.beta[0]) if len(term.beta) else 0.0)
+        elif isinstance(term, GravityMismatch):
+            key.append(float(term.gamma[0]) if len(term.gamma) else 0.0)
+    return tuple(key)
 
 
 class ReplayCritic:
@@ -286,108 +365,161 @@ class ReplayCritic:
         spread = self.cfg.gain_hypotheses.spread
         return (0.0, -spread, spread) if spread > 0.0 else (0.0,)
 
-    def hypotheses(self, lean_share: float) -> np.ndarray:
+    def hypotheses(self, lean_share: float, gamma: float | None = None) -> np.ndarray:
         """The models (beta, gamma) every candidate is replayed under (rows): the input-gain
-        hypotheses under the fitted gravity and, while that is below ``fade``, under the
-        stabilising one too, weighed in by ``lean_share`` (the window's share of samples
-        beyond ``lean_x1``)."""
+        hypotheses under the fitted gravity (``gamma``, None: :attr:`gamma`) and, while that
+        is below ``fade``, under the stabilising one too, weighed in by ``lean_share`` (the
+        window's share of samples beyond ``lean_x1``)."""
+        if gamma is None:
+            gamma = self.gamma
         betas = self.betas()
-        gammas = [self.gamma]
+        gammas = [gamma]
         st = self.cfg.stabilising_gravity
         # fading out as the fit reads destabilising gravity (no switch: a switch is a cliff)
-        fade = st.spread * (1.0 - self.gamma / st.fade)
+        fade = st.spread * (1.0 - gamma / st.fade)
         s0, s1 = st.lean_share
         if s1 > 0.0:
             fade *= min(1.0, max(0.0, (lean_share - s0) / (s1 - s0)))
         if fade > 0.0:
-            gammas.append(self.gamma - fade)
+            gammas.append(gamma - fade)
         return np.array([(b, g) for g in gammas for b in betas], dtype=float)
 
-    def _motor_term(
-        self, window: Window, count: int, dt: float, n_tail: int, m: int
-    ) -> MotorEnvelope | None:
-        """The motor's replay term for a window that recorded the wheel (None otherwise)."""
+    def _motor_rec(self, window: Window, n_tail: int, m: int) -> dict[str, Steps] | None:
+        """The recorded columns the motor's replay term reads, per step, the tail included
+        (None: no motor modelled, or a window that did not record the wheel)."""
         if self.motor is None or window.w is None or window.phi_d is None or window.tau is None:
             return None
         cols = {"x1": window.x1, "x2": window.x2, "u": window.u, "w": window.w}
         cols |= {"phi_d": window.phi_d, "tau": window.tau}
         if not all(np.all(np.isfinite(v)) for v in cols.values()):
             return None
-        rec = {k: with_tail(np.asarray(v[:-1], float), n_tail, m).tolist() for k, v in cols.items()}
-        c = self.cfg.motor
-        return MotorEnvelope(self.motor, self.nominal, count, dt, rec, c.speed_share, c.cut_share)
+        return {
+            k: with_tail(np.asarray(v[:-1], float), n_tail, m).tolist() for k, v in cols.items()
+        }
+
+    def _fitted(self, d_star: np.ndarray, x1: np.ndarray, dt: float) -> float:
+        """The gravity a window's d* and x1 show (0 with the fit off)."""
+        c = self.cfg.gravity_fit
+        if c.average <= 0.0:
+            return 0.0
+        return fit_gravity(
+            d_star,
+            x1,
+            dt,
+            c.average,
+            self.lean_x1,
+            c.lean_fraction,
+            c.shrink,
+            c.gamma_max,
+            c.both_sides,
+        )
 
     def fit(self, d_star: np.ndarray, x1: np.ndarray, dt: float) -> float:
         """Update the fitted gravity from a window's d* and x1 (kept as the largest seen)."""
-        c = self.cfg.gravity_fit
-        if c.average > 0.0:
-            g = fit_gravity(
-                d_star,
-                x1,
-                dt,
-                c.average,
-                self.lean_x1,
-                c.lean_fraction,
-                c.shrink,
-                c.gamma_max,
-                c.both_sides,
-            )
+        if self.cfg.gravity_fit.average > 0.0:
+            g = self._fitted(d_star, x1, dt)
             self.gamma = max(self.gamma, g)  # a plant parameter: once seen, kept
         return self.gamma
+
+    def models(
+        self,
+        window: Window,
+        cand: Candidates,
+        final: bool = True,
+        t_end: float | None = None,
+    ) -> WindowModels | None:
+        """The replay models of the candidates on ``window``, one per hypothesis; None if the
+        window has a gap (the replay would be wrong). ``final``: the evaluation's models (the
+        gravity fit is kept, the tail appended); false: a look-ahead's on the data so far (the
+        fit only read, no tail), whose runs the evaluation may go on with
+        (:meth:`~rwbr_learner.rs_tsmc.replay.ReplayRun.rebase`); its control period is the
+        median the final window will have if its newest sample is at ``t_end``
+        (:func:`final_median`), where the data so far decide it."""
+        t, x1, x2, u = window.t, window.x1, window.x2, window.u
+        dts = np.diff(t)
+        if len(dts) == 0:
+            return None
+        dt_c = float(np.median(dts))
+        if not final and t_end is not None and dt_c > 0.0:
+            more = round((t_end - float(t[-1])) / dt_c)
+            dt_c = final_median(dts, more) or dt_c
+        if not (dt_c > 0.0) or np.any(dts > 3.0 * dt_c):
+            return None
+        every = max(1, round(cand.every_dt / dt_c))
+        d_star = np.diff(x2) / dts - u[:-1]  # eq. 4 solved for d* (u held over each period)
+        n_tail = round(self.cfg.tail / dt_c) if final else 0
+        m = max(1, round(self.cfg.tail_mean / dt_c))
+        d_tail = with_tail(d_star, n_tail, m)
+        if final:
+            self.fit(d_star, x1[:-1], dt_c)
+            gamma = self.gamma
+        else:
+            gamma = max(self.gamma, self._fitted(d_star, x1[:-1], dt_c))
+        hyps = self.hypotheses(float(np.mean(np.abs(x1) > self.lean_x1)), gamma)
+        unique, index = cand.distinct(cand.theta)
+        n_c = len(unique)
+        shared: list[ReplayTerm] = []
+        recs: tuple[list[float], list[float]] | None = None
+        if hyps.any():  # all zero: d* as recorded
+            recs = (
+                with_tail(u[:-1], n_tail, m).tolist(),
+                with_tail(np.sin(x1[:-1]), n_tail, m).tolist(),
+            )
+        if self.hold_gain != 0.0:
+            rec = with_tail(np.cos(x1[:-1]) * x2[:-1], n_tail, m).tolist()
+            shared.append(HoldDrift(self.hold_gain * dt_c / 2.0, rec))
+        floor, floor_shift = cand.floor, cand.floor_shift
+        shift = floor_shift(t[:-1], n_tail) if (floor is not None and floor_shift) else None
+        motor_rec = self._motor_rec(window, n_tail, m)
+        mc = self.cfg.motor
+        recorded = RecordedWindow(float(x1[0]), float(x2[0]), d_tail, dt_c, every)
+        policies = CandidatePolicies(
+            cand.outputs(unique), n_c, cand.env_alpha, cand.env_0, floor, shift, cand.headroom
+        )
+        models = []
+        for beta, g in hyps:
+            terms: list[ReplayTerm] = []
+            if recs is not None:
+                terms.append(InputGain(np.full(n_c, beta), recs[0]))
+                terms.append(GravityMismatch(np.full(n_c, g), recs[1]))
+            terms += shared
+            motor = None
+            if self.motor is not None and motor_rec is not None:
+                motor = MotorEnvelope(
+                    self.motor, self.nominal, n_c, dt_c, motor_rec, mc.speed_share, mc.cut_share
+                )
+            models.append(ReplayModel(recorded, policies, self.loop, tuple(terms), motor))
+        return WindowModels(models, hyps, index)
+
+    @staticmethod
+    def runs_for(built: WindowModels, ahead: Sequence[ReplayRun] = ()) -> list[ReplayRun]:
+        """A run per model of ``built``: a run of ``ahead`` of the same hypothesis that goes on
+        with it (:meth:`~rwbr_learner.rs_tsmc.replay.ReplayRun.rebase`), else a new one."""
+        spare = {hypothesis_key(run.model): run for run in ahead}
+        memo = BuildMemo()
+        runs = []
+        for model in built.models:
+            run = spare.pop(hypothesis_key(model), None)
+            if run is None or not run.rebase(model, memo):
+                run = ReplayRun(model, memo=memo)
+            runs.append(run)
+        return runs
 
     def evaluate(
         self,
         window: Window,
-        candidates: np.ndarray,
-        outputs: Callable[[np.ndarray], Callable[[np.ndarray], np.ndarray]],
-        distinct: Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]],
-        env_alpha: float,
-        env_0: float,
-        every_dt: float,
-        floor: tuple[tuple[float, ...], tuple[float, ...]] | None = None,
-        floor_shift: Callable[[np.ndarray, int], np.ndarray | None] | None = None,
-        headroom: tuple[tuple[float, float], float, float] | None = None,
+        cand: Candidates,
+        chunks: int = 1,
+        ahead: Sequence[ReplayRun] = (),
     ) -> CriticJob | None:
-        """Start the evaluation of ``candidates`` (rows) on ``window``; None if the window has a
-        gap (the replay would be wrong). ``outputs(theta_rows)`` gives the replayed policy
-        (the actor's :meth:`~rwbr_learner.rs_tsmc.actor.ScheduleFamily.outputs`),
-        ``distinct(theta_rows)`` the rows that differ and where each row maps (the actor's
-        :meth:`~rwbr_learner.rs_tsmc.actor.ScheduleFamily.distinct`: each distinct policy is
-        replayed once), ``every_dt`` is the learner's period, ``floor_shift(t, n_tail)`` the
-        shield's moved floor per step
-        (:meth:`~rwbr_learner.rs_tsmc.shield.SafetyShield.floor_shift`), ``headroom`` the
-        shield's headroom floor (:meth:`~rwbr_learner.rs_tsmc.shield.SafetyShield.headroom`)."""
-        t, x1, x2, u = window.t, window.x1, window.x2, window.u
-        dts = np.diff(t)
-        dt_c = float(np.median(dts))
-        if not (dt_c > 0.0) or np.any(dts > 3.0 * dt_c):
+        """Start the evaluation of the candidates on ``window``, to be advanced in ``chunks``
+        pieces; None if the window has a gap. A hypothesis's replay goes on from a run of
+        ``ahead`` (a look-ahead's) whose model agrees with the final one on the steps it
+        replayed, else starts from the window's start: the results are the same either way,
+        to the bit."""
+        built = self.models(window, cand)
+        if built is None:
             return None
-        every = max(1, round(every_dt / dt_c))
-        d_star = np.diff(x2) / dts - u[:-1]  # eq. 4 solved for d* (u held over each period)
-        n_tail = round(self.cfg.tail / dt_c)
-        m = max(1, round(self.cfg.tail_mean / dt_c))
-        d_tail = with_tail(d_star, n_tail, m)
-        self.fit(d_star, x1[:-1], dt_c)
-        hyps = self.hypotheses(float(np.mean(np.abs(x1) > self.lean_x1)))
-        unique, index = distinct(candidates)
-        n_c = len(unique)
-        cols = np.vstack([unique] * len(hyps))
-        terms: list[ReplayTerm] = []
-        if hyps.any():  # all zero: d* as recorded
-            u_rec = with_tail(u[:-1], n_tail, m).tolist()
-            s_rec = with_tail(np.sin(x1[:-1]), n_tail, m).tolist()
-            terms.append(InputGain(np.repeat(hyps[:, 0], n_c), u_rec))
-            terms.append(GravityMismatch(np.repeat(hyps[:, 1], n_c), s_rec))
-        if self.hold_gain != 0.0:
-            rec = with_tail(np.cos(x1[:-1]) * x2[:-1], n_tail, m).tolist()
-            terms.append(HoldDrift(self.hold_gain * dt_c / 2.0, rec))
-        shift = floor_shift(t[:-1], n_tail) if (floor is not None and floor_shift) else None
-        model = ReplayModel(
-            RecordedWindow(float(x1[0]), float(x2[0]), d_tail, dt_c, every),
-            CandidatePolicies(outputs(cols), len(cols), env_alpha, env_0, floor, shift, headroom),
-            self.loop,
-            tuple(terms),
-            self._motor_term(window, len(cols), dt_c, n_tail, m),
-        )
+        runs = self.runs_for(built, ahead)
         worst = self.cfg.gain_hypotheses.worst
-        return CriticJob(ReplayRun(model), hyps, len(self.betas()), worst, index)
+        return CriticJob(runs, built.hypotheses, len(self.betas()), worst, built.index, chunks)

@@ -12,7 +12,16 @@ laws do not learn). One learner tick:
    the window of the last ``window`` s is evaluated by the replay critic
    (:mod:`~rwbr_learner.rs_tsmc.critic`) for every candidate of the family and the current
    policy, spread over ``eval_chunks`` ticks in :meth:`RsTsmcLearner.improve` (after the tick's
-   output is out), and the selector (:mod:`~rwbr_learner.rs_tsmc.selector`) picks the policy.
+   output is out), and the selector (:mod:`~rwbr_learner.rs_tsmc.selector`) picks the policy;
+3. between two iterations the *look-ahead* (``lookahead``) replays the next iteration's window
+   on the data so far, ``lookahead.steps`` control periods per tick, under the hypotheses a
+   refit now would replay, its models built again every ``lookahead.rebuild`` samples and at the
+   tick before the iteration. The iteration goes on from a look-ahead run wherever that run's
+   model agrees with the final one on the steps it replayed
+   (:meth:`~rwbr_learner.rs_tsmc.replay.ReplayRun.rebase`) and replays the other hypotheses from
+   the start, so the result, and the tick it comes at, are those without the look-ahead, to the
+   bit (``tests/core/test_replay_lookahead.py``): it only moves work out of the iteration's
+   ticks.
 
 The paper's critic W_c (eq. 20) is fitted to the same window for telemetry
 (:mod:`~rwbr_learner.rs_tsmc.paper_critic`). Tests: ``tests/core/test_learner_parts.py``,
@@ -34,9 +43,9 @@ from rwbr_control.tsmc import KappaBounds, TsmcGains
 from rwbr_learner.base import ControlSample, LearnerBase, LearnerOutput
 from rwbr_learner.rs_tsmc.actor import Envelope, ScheduleFamily
 from rwbr_learner.rs_tsmc.config import RsTsmcConfig
-from rwbr_learner.rs_tsmc.critic import CriticJob, ReplayCritic, Window
+from rwbr_learner.rs_tsmc.critic import Candidates, CriticJob, ReplayCritic, Window
 from rwbr_learner.rs_tsmc.paper_critic import fit_paper_critic
-from rwbr_learner.rs_tsmc.replay import ClosedLoop
+from rwbr_learner.rs_tsmc.replay import ClosedLoop, ReplayRun
 from rwbr_learner.rs_tsmc.replay_native import library
 from rwbr_learner.rs_tsmc.selector import Selector
 from rwbr_learner.rs_tsmc.shield import SafetyShield
@@ -52,8 +61,10 @@ class SampleWindow:
     def __init__(self, keep: float) -> None:
         self.keep = keep
         self.rows: deque[tuple[float, ...]] = deque()
+        self.added = 0  # samples added since the start
 
     def add(self, smp: ControlSample) -> None:
+        self.added += 1
         self.rows.append((smp.t, smp.x1, smp.x2, smp.s, smp.u, smp.theta_dot, smp.phi_d, smp.tau))
         while self.rows and self.rows[0][0] < smp.t - self.keep:
             self.rows.popleft()
@@ -78,6 +89,18 @@ class SampleWindow:
         data: NDArray[np.float64] = np.array(self.rows)
         rows: NDArray[np.float64] = data[data[:, 0] >= data[-1, 0] - seconds]
         return rows
+
+    def since(self, t0: float) -> np.ndarray:
+        """The samples taken at ``t0`` or later (rows)."""
+        data: NDArray[np.float64] = np.array(self.rows).reshape(-1, len(WINDOW_COLUMNS))
+        rows: NDArray[np.float64] = data[data[:, 0] >= t0]
+        return rows
+
+
+def window_of(data: np.ndarray) -> Window:
+    """The critic's :class:`Window` of sample rows (:data:`WINDOW_COLUMNS`)."""
+    t_, x1_, x2_, _, u_, w_, phi_d_, tau_ = data.T
+    return Window(t_, x1_, x2_, u_, w_, phi_d_, tau_)
 
 
 class RsTsmcLearner(LearnerBase):
@@ -141,7 +164,10 @@ class RsTsmcLearner(LearnerBase):
         self.last_improve_ms = 0.0
         self._job: CriticJob | None = None
         self._job_window: Window | None = None
-        self._job_steps = 0
+        self._ahead: list[ReplayRun] = []  # the look-ahead's runs, one per hypothesis
+        self._ahead_slot = -1  # the iteration they are for
+        self._ahead_seen = 0  # SampleWindow.added when their models were built
+        self._t = 0.0  # the last tick's time
         self.last_cost = math.nan
         self.improvement = 0.0
         self.w_c = np.zeros(7)
@@ -160,6 +186,7 @@ class RsTsmcLearner(LearnerBase):
         latest), so the correction is out before the heavy work and the result is the same."""
         self.improve()
         t0 = time.perf_counter()
+        self._t = t
         rows = self.samples.rows
         x1, w, phi_d = 0.0, math.nan, 0.0
         if rows:
@@ -178,9 +205,7 @@ class RsTsmcLearner(LearnerBase):
         if refit:
             self.last_slot = slot
             # the data of this tick: improve() may run after more samples came in
-            data = self.samples.last(self.cfg.window)
-            t_, x1_, x2_, _, u_, w_, phi_d_, tau_ = data.T
-            self._refit = Window(t_, x1_, x2_, u_, w_, phi_d_, tau_)
+            self._refit = window_of(self.samples.last(self.cfg.window))
         self._pending = "refit" if refit else "advance"
         self.last_update_ms = (time.perf_counter() - t0) * 1e3 + self.last_improve_ms
         return self._output(
@@ -209,8 +234,10 @@ class RsTsmcLearner(LearnerBase):
         t0 = time.perf_counter()
         if pending == "refit":
             self._iterate()
-        else:
+        elif self._job is not None:
             self._advance_job()
+        else:
+            self._look_ahead()
         self.last_improve_ms = (time.perf_counter() - t0) * 1e3
 
     def state_dict(self) -> dict[str, list[float]]:
@@ -245,14 +272,10 @@ class RsTsmcLearner(LearnerBase):
         rows = self.samples.recent(self.cfg.selector.no_lowering.calm)
         return float(np.max(np.abs(rows[:, 1]))) if len(rows) else 0.0
 
-    def _iterate(self) -> None:
-        w = self._refit
-        if w is None:
-            return
-        cand = np.vstack((self.family.grid, self.theta[None, :]))
-        job = self.critic.evaluate(
-            w,
-            cand,
+    def _candidates(self, w: Window) -> Candidates:
+        """What the critic replays on window ``w``: the family and the current policy."""
+        return Candidates(
+            np.vstack((self.family.grid, self.theta[None, :])),
             self.family.outputs,
             self.family.distinct,
             self.family.alpha(self.dt),
@@ -262,17 +285,55 @@ class RsTsmcLearner(LearnerBase):
             self.shield.floor_shift,
             self.shield.headroom(),
         )
+
+    def _iterate(self) -> None:
+        w = self._refit
+        if w is None:
+            return
+        ahead, self._ahead = self._ahead, []
+        job = self.critic.evaluate(w, self._candidates(w), self.cfg.eval_chunks, ahead)
         if job is None:  # a gap in the samples: no evaluation
             return
         self._job, self._job_window = job, w
-        self._job_steps = math.ceil(job.run.steps / self.cfg.eval_chunks)
         self._advance_job()
+
+    def _look_ahead(self) -> None:
+        """Between iterations: the next one's window replayed on the data so far (module
+        docstring, item 3)."""
+        c = self.cfg.lookahead
+        if c.steps == 0 or not math.isfinite(self.last_slot):
+            return  # off, or before the first iteration (its window is short)
+        slot = int(self.last_slot) + 1
+        if slot != self._ahead_slot:
+            self._ahead, self._ahead_slot, self._ahead_seen = [], slot, 0
+        t_slot = slot * self.cfg.refit_period
+        rows = self.samples.rows
+        # the last tick before the iteration: its models get every sample there is
+        last = bool(rows) and rows[-1][0] + self.dt >= t_slot - 1e-6
+        new = self.samples.added - self._ahead_seen
+        if not (new >= c.rebuild or (last and new > 0)) or (
+            not last and not all(run.done for run in self._ahead)
+        ):
+            for run in self._ahead:
+                run.advance(c.steps)
+            return
+        # the window the iteration at that slot reads if its newest sample is at the slot
+        data = self.samples.since(t_slot - self.cfg.window)
+        self._ahead_seen = self.samples.added
+        w = window_of(data)
+        built = None
+        if len(data) > 2:
+            built = self.critic.models(w, self._candidates(w), final=False, t_end=t_slot)
+        if built is None:
+            self._ahead = []
+            return
+        self._ahead = self.critic.runs_for(built, self._ahead)
 
     def _advance_job(self) -> None:
         job = self._job
         if job is None:
             return
-        job.advance(self._job_steps)
+        job.advance_chunk()
         if not job.done:
             return
         self._job = None

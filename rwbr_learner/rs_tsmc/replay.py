@@ -48,9 +48,73 @@ from rwbr_common.model import RwbrParams
 from rwbr_common.run_settings import COST, FALL_ANGLE
 from rwbr_control.tsmc import TsmcGains, sliding_law
 from rwbr_learner.headroom import margin_floor, torque_margin
+from rwbr_learner.rs_tsmc.actor import ScheduleOutputs
 from rwbr_learner.rs_tsmc.replay_native import prepare
 from rwbr_sim.actuator import ActuatorLimits
 from rwbr_sim.elementwise import ARRAY
+
+#: a per-step sequence of the replay (recorded, one entry per step)
+Steps = Sequence[float] | NDArray[np.float64]
+
+#: the arrays of :class:`~rwbr_learner.rs_tsmc.actor.ScheduleOutputs`
+SCHEDULE_ARRAYS = ("lo", "rise", "e0", "width")
+
+
+def same_bits(a: object, b: object) -> bool:
+    """True if two floats or float arrays are equal to the bit (-0.0 and 0.0 differ, a NaN
+    equals only itself): what the replay computes from them is then the same to the bit."""
+    x = np.ascontiguousarray(a, dtype=np.float64)
+    y = np.ascontiguousarray(b, dtype=np.float64)
+    return x.shape == y.shape and bool(np.array_equal(x.view(np.int64), y.view(np.int64)))
+
+
+class BuildMemo:
+    """What the runs of one window's models share, worked out once: the per-step sequences as
+    lists and as arrays, and which of them agree on a prefix (keyed by the objects' ids; the
+    memo keeps the objects alive, so an id is not reused while it is in use). The models'
+    per-step sequences are not changed once built."""
+
+    def __init__(self) -> None:
+        self._keep: list[object] = []
+        self._lists: dict[int, list[float]] = {}
+        self._arrays: dict[int, np.ndarray] = {}
+        self._prefix: dict[tuple[int, int, int], bool] = {}
+
+    def as_list(self, seq: Steps) -> list[float]:
+        """``seq`` as a list of floats (the numpy loop indexes lists fastest)."""
+        key = id(seq)
+        if key not in self._lists:
+            self._keep.append(seq)
+            self._lists[key] = np.asarray(seq, float).tolist()
+        return self._lists[key]
+
+    def as_array(self, seq: Steps) -> np.ndarray:
+        """``seq`` as a contiguous float64 array (read-only for the kernel)."""
+        key = id(seq)
+        if key not in self._arrays:
+            self._keep.append(seq)
+            self._arrays[key] = np.ascontiguousarray(seq, dtype=np.float64)
+        return self._arrays[key]
+
+    def same_prefix(self, a: Steps | None, b: Steps | None, k: int) -> bool:
+        """:func:`same_prefix`, once per pair of sequences and ``k``."""
+        key = (id(a), id(b), k)
+        if key not in self._prefix:
+            self._keep += [a, b]
+            self._prefix[key] = same_prefix(a, b, k)
+        return self._prefix[key]
+
+
+def same_prefix(a: Steps | None, b: Steps | None, k: int, memo: BuildMemo | None = None) -> bool:
+    """True if two per-step sequences agree to the bit on their first ``k`` steps (None: 0.0
+    at every step, as the floor's shift is read)."""
+    if a is b and a is not None:
+        return len(a) >= k
+    if memo is not None:
+        return memo.same_prefix(a, b, k)
+    x = np.zeros(k) if a is None else np.asarray(a[:k], dtype=np.float64)
+    y = np.zeros(k) if b is None else np.asarray(b[:k], dtype=np.float64)
+    return len(x) == len(y) == k and same_bits(x, y)
 
 
 class ReplayTerm(Protocol):
@@ -76,6 +140,14 @@ class InputGain:
     ) -> NDArray[np.float64]:
         return self.beta * (u - self.u_rec[k])
 
+    def agrees(self, other: object, k: int, memo: BuildMemo | None = None) -> bool:
+        """The same term on the first ``k`` steps (:meth:`ReplayModel.agrees`)."""
+        return (
+            isinstance(other, InputGain)
+            and same_bits(self.beta, other.beta)
+            and same_prefix(self.u_rec, other.u_rec, k, memo)
+        )
+
 
 @dataclass(frozen=True)
 class GravityMismatch:
@@ -88,6 +160,14 @@ class GravityMismatch:
         self, k: int, x1: NDArray[np.float64], x2: NDArray[np.float64], u: NDArray[np.float64]
     ) -> NDArray[np.float64]:
         return self.gamma * (np.sin(x1) - self.sin_rec[k])
+
+    def agrees(self, other: object, k: int, memo: BuildMemo | None = None) -> bool:
+        """The same term on the first ``k`` steps (:meth:`ReplayModel.agrees`)."""
+        return (
+            isinstance(other, GravityMismatch)
+            and same_bits(self.gamma, other.gamma)
+            and same_prefix(self.sin_rec, other.sin_rec, k, memo)
+        )
 
 
 @dataclass(frozen=True)
@@ -103,6 +183,14 @@ class HoldDrift:
         self, k: int, x1: NDArray[np.float64], x2: NDArray[np.float64], u: NDArray[np.float64]
     ) -> NDArray[np.float64]:
         return self.coefficient * (np.cos(x1) * x2 - self.rec[k])
+
+    def agrees(self, other: object, k: int, memo: BuildMemo | None = None) -> bool:
+        """The same term on the first ``k`` steps (:meth:`ReplayModel.agrees`)."""
+        return (
+            isinstance(other, HoldDrift)
+            and same_bits(self.coefficient, other.coefficient)
+            and same_prefix(self.rec, other.rec, k, memo)
+        )
 
 
 class MotorEnvelope:
@@ -129,7 +217,7 @@ class MotorEnvelope:
         nominal: RwbrParams,
         count: int,
         dt: float,
-        rec: dict[str, Sequence[float]],
+        rec: dict[str, Steps],
         speed_share: float,
         cut_share: float,
     ) -> None:
@@ -167,6 +255,23 @@ class MotorEnvelope:
         self.steps += 1
         return -cut / self.jm
 
+    def agrees(self, other: object, k: int, memo: BuildMemo | None = None) -> bool:
+        """The same motor and recorded columns on the first ``k`` steps (its state aside)."""
+        if not isinstance(other, MotorEnvelope) or self.motor != other.motor:
+            return False
+        scalars = ("mg", "jm", "inv_i2", "dt", "speed_limit", "cut_share")
+        if not all(same_bits(getattr(self, n), getattr(other, n)) for n in scalars):
+            return False
+        return self.rec.keys() == other.rec.keys() and all(
+            same_prefix(self.rec[n], other.rec[n], k, memo) for n in self.rec
+        )
+
+    def take_state(self, other: MotorEnvelope) -> None:
+        """Go on from ``other``'s state, its arrays taken over (a run moved onto this term:
+        :meth:`ReplayRun.rebase`)."""
+        self.h, self.w, self.peak_w, self.cuts = other.h, other.w, other.peak_w, other.cuts
+        self.steps = other.steps
+
     def refused(self) -> NDArray[np.bool_]:
         """The candidates the motor cannot follow (boolean per column)."""
         share = self.cuts / max(1, self.steps)
@@ -183,6 +288,14 @@ class RecordedWindow:
     dt: float  # control period
     every: int  # control periods per learner tick (how often the policy's kappa is recomputed)
 
+    def agrees(self, other: RecordedWindow, k: int, memo: BuildMemo | None = None) -> bool:
+        """The same start, period and d* on the first ``k`` steps."""
+        return (
+            same_bits((self.x1_0, self.x2_0, self.dt), (other.x1_0, other.x2_0, other.dt))
+            and self.every == other.every
+            and same_prefix(self.d_star, other.d_star, k, memo)
+        )
+
 
 @dataclass(frozen=True)
 class CandidatePolicies:
@@ -196,6 +309,23 @@ class CandidatePolicies:
     floor_shift: np.ndarray | None = None  # per step, how far out the floor's points were
     #: the shield's headroom floor (torque-margin band, k at its ends), None: off
     headroom: tuple[tuple[float, float], float, float] | None = None
+
+    def agrees(self, other: CandidatePolicies, k: int, memo: BuildMemo | None = None) -> bool:
+        """The same policies, envelope and floors on the first ``k`` steps."""
+        a, b = self.kappa, other.kappa
+        if isinstance(a, ScheduleOutputs) and isinstance(b, ScheduleOutputs):
+            same_kappa = all(same_bits(getattr(a, n), getattr(b, n)) for n in SCHEDULE_ARRAYS)
+        else:
+            same_kappa = a is b
+        return (
+            same_kappa
+            and self.count == other.count
+            and same_bits((self.env_alpha, self.env_0), (other.env_alpha, other.env_0))
+            and (self.floor is None) == (other.floor is None)
+            and (self.floor is None or same_bits(self.floor, other.floor))
+            and same_prefix(self.floor_shift, other.floor_shift, k, memo)
+            and self.headroom == other.headroom
+        )
 
 
 @dataclass(frozen=True)
@@ -218,6 +348,25 @@ class ReplayModel:
     plant: tuple[ReplayTerm, ...] = field(default_factory=tuple)
     motor: MotorEnvelope | None = None  # the wheel motor (None: the ideal one)
 
+    def agrees(self, other: ReplayModel, k: int, memo: BuildMemo | None = None) -> bool:
+        """True if a replay of ``other`` computes, on its first ``k`` steps, exactly what a
+        replay of this model does: the same inputs to the bit on those steps (a run's state
+        after k steps depends on nothing else, so a run may go on with ``other``:
+        :meth:`ReplayRun.rebase`). A plant term without an ``agrees`` method never agrees."""
+        if not (
+            self.window.agrees(other.window, k, memo)
+            and self.policies.agrees(other.policies, k, memo)
+            and self.loop == other.loop
+            and len(self.plant) == len(other.plant)
+            and (self.motor is None) == (other.motor is None)
+        ):
+            return False
+        for a, b in zip(self.plant, other.plant, strict=True):
+            check = getattr(a, "agrees", None)
+            if check is None or not check(b, k, memo):
+                return False
+        return self.motor is None or self.motor.agrees(other.motor, k, memo)
+
 
 class ReplayRun:
     """A replay of every candidate that can be advanced in pieces (:meth:`advance`), so a
@@ -227,16 +376,18 @@ class ReplayRun:
     states (rectangle rule per period); a candidate whose |x1| passes ``fall_angle`` costs
     infinity."""
 
-    def __init__(self, model: ReplayModel, native: bool = True) -> None:
+    def __init__(
+        self, model: ReplayModel, native: bool = True, memo: BuildMemo | None = None
+    ) -> None:
         """``native``: advance with the C kernel where it covers the model
         (:mod:`rwbr_learner.rs_tsmc.replay_native`; the same results to the last bit), else
-        with the numpy loop of :meth:`advance_numpy`."""
+        with the numpy loop of :meth:`advance_numpy`; ``memo``: shared with the runs of the
+        other models of the same window."""
         self.model = model
         c = model.policies.count
         w = model.window
-        self.d = np.asarray(w.d_star, float).tolist()
-        shift = model.policies.floor_shift
-        self.shift = None if shift is None else np.asarray(shift, float).tolist()
+        memo = BuildMemo() if memo is None else memo
+        self._bind_sequences(model, memo)
         self.x1 = np.full(c, float(w.x1_0))
         self.x2 = np.full(c, float(w.x2_0))
         self.env = np.full(c, float(model.policies.env_0))
@@ -245,7 +396,12 @@ class ReplayRun:
         self.peak = np.zeros(c)
         self.pending: np.ndarray | None = None
         self.k = 0
-        self.native = prepare(model, self) if native else None
+        self.native = prepare(model, self, memo) if native else None
+
+    def _bind_sequences(self, model: ReplayModel, memo: BuildMemo) -> None:
+        self.d = memo.as_list(model.window.d_star)
+        shift = model.policies.floor_shift
+        self.shift = None if shift is None else memo.as_list(shift)
 
     @property
     def done(self) -> bool:
@@ -265,6 +421,23 @@ class ReplayRun:
         if self.model.motor is not None:
             out[self.model.motor.refused()] = np.inf
         return out
+
+    def rebase(self, model: ReplayModel, memo: BuildMemo | None = None) -> bool:
+        """Go on with ``model`` from the steps already replayed, if it agrees with this run's
+        model on them (:meth:`ReplayModel.agrees`): a replay started on the data so far is
+        continued on the full window, with the results of a replay of the full window from its
+        start, to the bit (tests/core/test_replay_lookahead.py). False (and nothing changed)
+        if it does not agree or has fewer steps than were replayed."""
+        memo = BuildMemo() if memo is None else memo
+        if len(model.window.d_star) < self.k or not self.model.agrees(model, self.k, memo):
+            return False
+        if model.motor is not None and self.model.motor is not None:
+            model.motor.take_state(self.model.motor)
+        self.model = model
+        self._bind_sequences(model, memo)
+        if self.native is not None:
+            self.native.rebind(model, memo)
+        return True
 
     def advance(self, steps: int) -> None:
         """Replay the next ``steps`` control periods (with the C kernel if it was bound)."""

@@ -25,7 +25,7 @@ from rwbr_common.native import load_kernel
 from rwbr_learner.rs_tsmc.actor import ScheduleOutputs
 
 if TYPE_CHECKING:
-    from rwbr_learner.rs_tsmc.replay import ReplayModel, ReplayRun
+    from rwbr_learner.rs_tsmc.replay import BuildMemo, ReplayModel, ReplayRun
 
 SOURCE = Path(__file__).with_name("replay_kernel.c")
 
@@ -39,8 +39,7 @@ def _term_codes() -> dict[type, int]:
 
 
 _D = ct.c_double
-_PD = ct.POINTER(ct.c_double)
-_PI = ct.POINTER(ct.c_int32)
+_P = ct.c_void_p  # a double * or int32_t * of the kernel, set from an array's address
 
 
 class _Args(ct.Structure):
@@ -48,29 +47,33 @@ class _Args(ct.Structure):
         *((n, _D) for n in ("alpha0", "beta0", "alpha1", "beta1", "r0", "r1", "x1_floor")),
         *((n, _D) for n in ("q1w", "q2w", "r", "dt")),
         ("every", ct.c_int32),
-        *((n, _PD) for n in ("lo", "rise", "e0", "width")),
+        *((n, _P) for n in ("lo", "rise", "e0", "width")),
         ("env_alpha", _D),
         ("n_floor", ct.c_int32),
-        *((n, _PD) for n in ("floor_x", "floor_k", "shift")),
+        *((n, _P) for n in ("floor_x", "floor_k", "shift")),
         ("has_headroom", ct.c_int32),
         *((n, _D) for n in ("band0", "band1", "k_lo", "k_hi")),
-        ("d", _PD),
+        ("d", _P),
         ("n_terms", ct.c_int32),
-        ("terms", _PI),
-        *((n, _PD) for n in ("beta", "u_rec", "gamma", "sin_rec")),
+        ("terms", _P),
+        *((n, _P) for n in ("beta", "u_rec", "gamma", "sin_rec")),
         ("hold_coef", _D),
-        ("hold_rec", _PD),
+        ("hold_rec", _P),
         *((n, _D) for n in ("m_torque", "m_speed", "mg", "jm", "inv_i2")),
-        *((n, _PD) for n in ("m_x1", "m_x2", "m_u", "m_w", "m_phi_d", "m_tau")),
+        *((n, _P) for n in ("m_x1", "m_x2", "m_u", "m_w", "m_phi_d", "m_tau")),
     ]
 
 
 class _State(ct.Structure):
     _fields_ = [
-        *((n, _PD) for n in ("x1", "x2", "env", "kap", "cost", "peak", "pending")),
-        ("has_pending", _PI),
-        *((n, _PD) for n in ("m_h", "m_w", "m_peak_w", "m_cuts")),
+        *((n, _P) for n in ("x1", "x2", "env", "kap", "cost", "peak", "pending")),
+        ("has_pending", _P),
+        *((n, _P) for n in ("m_h", "m_w", "m_peak_w", "m_cuts")),
     ]
+
+
+#: the motor term's per-step recorded columns, in the order of _Args's m_* fields
+MOTOR_COLUMNS = ("x1", "x2", "u", "w", "phi_d", "tau")
 
 
 @cache
@@ -89,35 +92,33 @@ def _arr(v: Any) -> np.ndarray:
     return np.ascontiguousarray(v, dtype=np.float64)
 
 
-def _ptr(a: np.ndarray | None) -> Any:
-    return None if a is None else a.ctypes.data_as(_PD)
+def _addr(a: np.ndarray | None) -> int | None:
+    return None if a is None else int(a.ctypes.data)
+
+
+def _column(v: Any, n: int) -> np.ndarray:
+    """``v`` as n float64 values of the run's own (a scalar broadcast)."""
+    a = np.asarray(v, dtype=np.float64)
+    return a.copy() if a.shape == (n,) else np.broadcast_to(a, (n,)).copy()
 
 
 class NativeRun:
-    """The kernel's arguments for one replay, bound once; :meth:`advance` updates the run."""
+    """The kernel's arguments for one replay, bound once; :meth:`advance` updates the run, and
+    :meth:`rebind` points it at another model's per-step data (:meth:`ReplayRun.rebase`)."""
 
-    def __init__(self, fn: Any, model: ReplayModel, run: ReplayRun) -> None:
+    def __init__(self, fn: Any, model: ReplayModel, run: ReplayRun, memo: BuildMemo) -> None:
         self.fn = fn
         self.run = run
         pol, loop, win, g = model.policies, model.loop, model.window, model.loop.gains
         sched = pol.kappa
         assert isinstance(sched, ScheduleOutputs)
         c = pol.count
-        self.keep: list[np.ndarray] = []  # every array the kernel points into
+        self.keep: list[np.ndarray] = []  # every per-column array the kernel points into
 
-        steps = len(run.d)
-
-        def keep(v: Any, n: int | None = None) -> np.ndarray:
-            """``v`` as a float64 array the kernel may point into: one entry per column
-            (``n``, a scalar broadcast) or at least one per step (the kernel indexes it by
-            step: a shorter one would be read past its end, so it is refused)."""
-            a = _arr(v)
-            if n is not None:
-                a = np.broadcast_to(a, (n,)).copy()
-            elif a.ndim != 1 or len(a) < steps:
-                raise ValueError(f"a per-step array of the replay has {a.shape}, needs {steps}")
+        def col(v: Any) -> int | None:
+            a = _column(v, c)
             self.keep.append(a)
-            return a
+            return _addr(a)
 
         a = _Args()
         a.alpha0, a.beta0, a.alpha1, a.beta1 = g.alpha0, g.beta0, g.alpha1, g.beta1
@@ -125,7 +126,7 @@ class NativeRun:
         a.q1w, a.q2w = loop.q_diag
         a.r, a.dt, a.every = loop.r, win.dt, win.every
         a.lo, a.rise, a.e0, a.width = (
-            _ptr(keep(x, c)) for x in (sched.lo, sched.rise, sched.e0, sched.width)
+            col(x) for x in (sched.lo, sched.rise, sched.e0, sched.width)
         )
         a.env_alpha = pol.env_alpha
         if pol.floor is not None:
@@ -134,55 +135,90 @@ class NativeRun:
             if fx.shape != fk.shape or fx.ndim != 1:
                 raise ValueError(f"the floor's points do not pair: {fx.shape}, {fk.shape}")
             self.keep += [fx, fk]
-            a.floor_x, a.floor_k = _ptr(fx), _ptr(fk)
-            a.shift = _ptr(None if run.shift is None else keep(run.shift))
+            a.floor_x, a.floor_k = _addr(fx), _addr(fk)
         if pol.headroom is not None:
             (a.band0, a.band1), a.k_lo, a.k_hi = pol.headroom
             a.has_headroom = 1
-        a.d = _ptr(keep(run.d))
         from rwbr_learner.rs_tsmc.replay import GravityMismatch, HoldDrift, InputGain
 
         terms = [*model.plant, *([model.motor] if model.motor is not None else [])]
         known = _term_codes()
         codes = np.array([known[type(t)] for t in terms], dtype=np.int32)
         self.codes = codes  # kept alive while the kernel points into it
-        a.n_terms, a.terms = len(codes), codes.ctypes.data_as(_PI)
+        a.n_terms, a.terms = len(codes), _addr(codes)
         for t in model.plant:
             if isinstance(t, InputGain):
-                a.beta, a.u_rec = _ptr(keep(t.beta, c)), _ptr(keep(t.u_rec))
+                a.beta = col(t.beta)
             elif isinstance(t, GravityMismatch):
-                a.gamma, a.sin_rec = _ptr(keep(t.gamma, c)), _ptr(keep(t.sin_rec))
+                a.gamma = col(t.gamma)
             elif isinstance(t, HoldDrift):
-                a.hold_coef, a.hold_rec = t.coefficient, _ptr(keep(t.rec))
+                a.hold_coef = t.coefficient
         self.motor = model.motor
         if self.motor is not None:
             m = self.motor
             a.m_torque, a.m_speed = m.motor.max_torque, m.motor.max_wheel_speed
             a.mg, a.jm, a.inv_i2 = m.mg, m.jm, m.inv_i2
-            a.m_x1, a.m_x2, a.m_u, a.m_w, a.m_phi_d, a.m_tau = (
-                _ptr(keep(m.rec[k])) for k in ("x1", "x2", "u", "w", "phi_d", "tau")
-            )
             for name in ("h", "w", "peak_w", "cuts"):  # the motor's state, one per column
-                setattr(m, name, np.broadcast_to(_arr(getattr(m, name)), (c,)).copy())
+                setattr(m, name, _column(getattr(m, name), c))
         self.args = a
+        self.rebind(model, memo)
         self.has_pending = np.zeros(1, dtype=np.int32)
         self.pending = np.zeros(c)
         # the run's state, one float64 entry per column, which the kernel updates in place
         for name in ("x1", "x2", "env", "kap", "cost", "peak"):
-            setattr(run, name, np.broadcast_to(_arr(getattr(run, name)), (c,)).copy())
+            setattr(run, name, _column(getattr(run, name), c))
         st = _State()
-        st.x1, st.x2, st.env, st.kap = _ptr(run.x1), _ptr(run.x2), _ptr(run.env), _ptr(run.kap)
-        st.cost, st.peak, st.pending = _ptr(run.cost), _ptr(run.peak), _ptr(self.pending)
-        st.has_pending = self.has_pending.ctypes.data_as(_PI)
-        if self.motor is not None:
-            m = self.motor
-            st.m_h, st.m_w, st.m_peak_w, st.m_cuts = (
-                _ptr(m.h),
-                _ptr(m.w),
-                _ptr(m.peak_w),
-                _ptr(m.cuts),
-            )
+        st.x1, st.x2, st.env, st.kap = (_addr(getattr(run, n)) for n in ("x1", "x2", "env", "kap"))
+        st.cost, st.peak, st.pending = _addr(run.cost), _addr(run.peak), _addr(self.pending)
+        st.has_pending = _addr(self.has_pending)
         self.state = st
+        self._bind_motor_state()
+
+    def _bind_motor_state(self) -> None:
+        if self.motor is not None:
+            m, st = self.motor, self.state
+            st.m_h, st.m_w, st.m_peak_w, st.m_cuts = (
+                _addr(m.h),
+                _addr(m.w),
+                _addr(m.peak_w),
+                _addr(m.cuts),
+            )
+
+    def rebind(self, model: ReplayModel, memo: BuildMemo) -> None:
+        """Point the kernel at ``model``'s per-step data (d*, the floor's shift, the terms'
+        recorded columns), each at least one entry per step: a shorter one would be read past
+        its end, so it is refused. The per-column values and the state stay."""
+        steps = len(model.window.d_star)
+        self.steps_data: list[np.ndarray] = []
+
+        def per_step(v: Any) -> int | None:
+            a = memo.as_array(v)  # shared by the runs of the window's models
+            if a.ndim != 1 or len(a) < steps:
+                raise ValueError(f"a per-step array of the replay has {a.shape}, needs {steps}")
+            self.steps_data.append(a)
+            return _addr(a)
+
+        from rwbr_learner.rs_tsmc.replay import GravityMismatch, HoldDrift, InputGain
+
+        a, pol = self.args, model.policies
+        a.d = per_step(model.window.d_star)
+        a.shift = (
+            None if pol.floor is None or pol.floor_shift is None else per_step(pol.floor_shift)
+        )
+        for t in model.plant:
+            if isinstance(t, InputGain):
+                a.u_rec = per_step(t.u_rec)
+            elif isinstance(t, GravityMismatch):
+                a.sin_rec = per_step(t.sin_rec)
+            elif isinstance(t, HoldDrift):
+                a.hold_rec = per_step(t.rec)
+        if model.motor is not None:
+            a.m_x1, a.m_x2, a.m_u, a.m_w, a.m_phi_d, a.m_tau = (
+                per_step(model.motor.rec[k]) for k in MOTOR_COLUMNS
+            )
+            if model.motor is not self.motor:  # it took the old term's state (same arrays)
+                self.motor = model.motor
+                self._bind_motor_state()
 
     def advance(self, k0: int, k1: int) -> None:
         """Replay steps ``k0 <= k < k1`` of the run's columns, in place."""
@@ -196,7 +232,7 @@ class NativeRun:
             self.motor.steps += k1 - k0
 
 
-def prepare(model: ReplayModel, run: ReplayRun) -> NativeRun | None:
+def prepare(model: ReplayModel, run: ReplayRun, memo: BuildMemo) -> NativeRun | None:
     """The kernel bound to ``model`` if it covers it (module docstring), else None."""
     if not isinstance(model.policies.kappa, ScheduleOutputs):
         return None
@@ -206,4 +242,4 @@ def prepare(model: ReplayModel, run: ReplayRun) -> NativeRun | None:
     if model.policies.floor is not None and len(model.policies.floor[0]) < 2:
         return None
     fn = library()
-    return None if fn is None else NativeRun(fn, model, run)
+    return None if fn is None else NativeRun(fn, model, run, memo)

@@ -10,6 +10,7 @@ from rwbr_common.model import NOMINAL_PARAMS
 from rwbr_control.tsmc import KappaBounds, TsmcGains
 from rwbr_learner.rs_tsmc.actor import ActorConfig, Envelope, ScheduleFamily
 from rwbr_learner.rs_tsmc.critic import (
+    Candidates,
     ReplayCritic,
     ReplayCriticConfig,
     StabilisingGravityConfig,
@@ -250,10 +251,12 @@ def _window(gamma: float, kappa: float, n: int = 400) -> Window:
 
 def _evaluate(crit: ReplayCritic, w: Window, theta: np.ndarray):
     fam = ScheduleFamily(ActorConfig(), K)
-    job = crit.evaluate(w, theta, fam.outputs, fam.distinct, 0.2, 0.0, 0.04)
+    job = crit.evaluate(w, Candidates(theta, fam.outputs, fam.distinct, 0.2, 0.0, 0.04), 4)
     assert job is not None
-    while not job.done:
-        job.advance(50)
+    for _ in range(4):
+        assert not job.done
+        job.advance_chunk()
+    assert job.done and all(run.done for run in job.runs)
     return job.result()
 
 
@@ -270,7 +273,8 @@ def test_critic_ranks_candidates_by_relative_regret_under_every_hypothesis():
     assert bare_ev.costs[0] == pytest.approx(true_cost, rel=1e-9)
     gap = Window(np.delete(w.t, [100, 101, 102, 103]), w.x1[:-4], w.x2[:-4], w.u[:-4])
     fam = ScheduleFamily(ActorConfig(), K)
-    assert _critic().evaluate(gap, theta, fam.outputs, fam.distinct, 0.2, 0.0, 0.04) is None
+    cand = Candidates(theta, fam.outputs, fam.distinct, 0.2, 0.0, 0.04)
+    assert _critic().evaluate(gap, cand) is None
 
 
 def test_critic_fits_the_gravity_a_lean_needs_and_keeps_the_largest():

@@ -26,9 +26,9 @@ def _models(monkeypatch: pytest.MonkeyPatch, cfg: EpisodeConfig) -> list[replay.
     seen: list[replay.ReplayModel] = []
     orig = replay.ReplayRun.__init__
 
-    def spy(self: replay.ReplayRun, model: replay.ReplayModel, native: bool = True) -> None:
+    def spy(self: replay.ReplayRun, model: replay.ReplayModel, *args, **kwargs) -> None:
         seen.append(copy.deepcopy(model))
-        orig(self, model, native)
+        orig(self, model, *args, **kwargs)
 
     monkeypatch.setattr(replay.ReplayRun, "__init__", spy)
     run_episode(cfg)
