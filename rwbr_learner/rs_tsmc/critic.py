@@ -235,6 +235,11 @@ class Evaluation:
     costs: np.ndarray
 
 
+#: the share of a full chunk's replay that an evaluation's first chunk does (its tick also builds
+#: the models, about half a chunk's time here)
+FIRST_CHUNK = 0.5
+
+
 class CriticJob:
     """One evaluation in progress, advanced in chunks over learner ticks: one replay per plant
     hypothesis, each of every distinct candidate."""
@@ -259,6 +264,11 @@ class CriticJob:
         #: replayed before it started (:meth:`ReplayRun.rebase`), so the policy it selects
         #: comes at the same tick
         self.chunks_left = max(1, math.ceil(steps / per_chunk))
+        n = self.chunks_left
+        #: each chunk's weight in the work: the first one's tick also builds the evaluation
+        self.weights = [1.0] * n
+        if n > 1:
+            self.weights[0] = FIRST_CHUNK
 
     @property
     def steps(self) -> int:
@@ -270,12 +280,13 @@ class CriticJob:
         return self.chunks_left == 0
 
     def advance_chunk(self) -> None:
-        """Replay the next chunk: of what is left of each replay, its share of the chunks
-        left (all of it in the last one)."""
+        """Replay the next chunk: of what is left of each replay, this chunk's weight over the
+        weights of the chunks left (all of it in the last one)."""
         if self.chunks_left == 0:
             return
+        w = self.weights[len(self.weights) - self.chunks_left :]
         for run in self.runs:
-            run.advance(math.ceil((run.steps - run.k) / self.chunks_left))
+            run.advance(math.ceil((run.steps - run.k) * w[0] / sum(w)))
         self.chunks_left -= 1
 
     def result(self) -> Evaluation:
@@ -434,15 +445,18 @@ class ReplayCritic:
         fit only read, no tail), whose runs the evaluation may go on with
         (:meth:`~rwbr_learner.rs_tsmc.replay.ReplayRun.rebase`); its control period is the
         median the final window will have if its newest sample is at ``t_end``
-        (:func:`final_median`), where the data so far decide it."""
+        (:func:`final_median`), and None while the data so far do not decide it (samples
+        stamped with jitter, in real time: then no look-ahead run could be continued)."""
         t, x1, x2, u = window.t, window.x1, window.x2, window.u
         dts = np.diff(t)
         if len(dts) == 0:
             return None
         dt_c = float(np.median(dts))
         if not final and t_end is not None and dt_c > 0.0:
-            more = round((t_end - float(t[-1])) / dt_c)
-            dt_c = final_median(dts, more) or dt_c
+            known = final_median(dts, round((t_end - float(t[-1])) / dt_c))
+            if known is None:
+                return None  # the final window's period is not known yet: no run would last
+            dt_c = known
         if not (dt_c > 0.0) or np.any(dts > 3.0 * dt_c):
             return None
         every = max(1, round(cand.every_dt / dt_c))
@@ -492,16 +506,25 @@ class ReplayCritic:
         return WindowModels(models, hyps, index)
 
     @staticmethod
-    def runs_for(built: WindowModels, ahead: Sequence[ReplayRun] = ()) -> list[ReplayRun]:
-        """A run per model of ``built``: a run of ``ahead`` of the same hypothesis that goes on
-        with it (:meth:`~rwbr_learner.rs_tsmc.replay.ReplayRun.rebase`), else a new one."""
-        spare = {hypothesis_key(run.model): run for run in ahead}
+    def runs_for(
+        built: WindowModels,
+        pool: dict[tuple[float, ...], ReplayRun] | None = None,
+        fresh: bool = True,
+    ) -> list[ReplayRun]:
+        """A run per model of ``built``: the run of ``pool`` of the same hypothesis if it goes
+        on with it (:meth:`~rwbr_learner.rs_tsmc.replay.ReplayRun.rebase`), else a new one,
+        which takes that run's place in ``pool`` (with ``fresh`` false: none, the model is
+        left out)."""
+        pool = {} if pool is None else pool
         memo = BuildMemo()
         runs = []
         for model in built.models:
-            run = spare.pop(hypothesis_key(model), None)
+            key = hypothesis_key(model)
+            run = pool.get(key)
             if run is None or not run.rebase(model, memo):
-                run = ReplayRun(model, memo=memo)
+                if not fresh:
+                    continue
+                run = pool[key] = ReplayRun(model, memo=memo)
             runs.append(run)
         return runs
 
@@ -520,6 +543,6 @@ class ReplayCritic:
         built = self.models(window, cand)
         if built is None:
             return None
-        runs = self.runs_for(built, ahead)
+        runs = self.runs_for(built, {hypothesis_key(run.model): run for run in ahead})
         worst = self.cfg.gain_hypotheses.worst
         return CriticJob(runs, built.hypotheses, len(self.betas()), worst, built.index, chunks)

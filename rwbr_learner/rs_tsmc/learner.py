@@ -51,6 +51,9 @@ from rwbr_learner.rs_tsmc.selector import Selector
 from rwbr_learner.rs_tsmc.shield import SafetyShield
 from rwbr_sim.actuator import ActuatorLimits
 
+#: samples after which a look-ahead build that could not be made is tried again
+RETRY_SAMPLES = 10
+
 #: The columns of a :class:`SampleWindow` row.
 WINDOW_COLUMNS = ("t", "x1", "x2", "s", "u", "theta_dot", "phi_d", "tau")
 
@@ -165,6 +168,9 @@ class RsTsmcLearner(LearnerBase):
         self._job: CriticJob | None = None
         self._job_window: Window | None = None
         self._ahead: list[ReplayRun] = []  # the look-ahead's runs, one per hypothesis
+        #: every look-ahead run of the slot by hypothesis, the ones no longer predicted kept
+        #: where they stopped (the final hypotheses may come back to them)
+        self._pool: dict[tuple[float, ...], ReplayRun] = {}
         self._ahead_slot = -1  # the iteration they are for
         self._ahead_seen = 0  # SampleWindow.added when their models were built
         self._t = 0.0  # the last tick's time
@@ -290,7 +296,8 @@ class RsTsmcLearner(LearnerBase):
         w = self._refit
         if w is None:
             return
-        ahead, self._ahead = self._ahead, []
+        ahead = list(self._pool.values())
+        self._ahead, self._pool = [], {}
         job = self.critic.evaluate(w, self._candidates(w), self.cfg.eval_chunks, ahead)
         if job is None:  # a gap in the samples: no evaluation
             return
@@ -305,7 +312,7 @@ class RsTsmcLearner(LearnerBase):
             return  # off, or before the first iteration (its window is short)
         slot = int(self.last_slot) + 1
         if slot != self._ahead_slot:
-            self._ahead, self._ahead_slot, self._ahead_seen = [], slot, 0
+            self._ahead, self._pool, self._ahead_slot, self._ahead_seen = [], {}, slot, 0
         t_slot = slot * self.cfg.refit_period
         rows = self.samples.rows
         # the last tick before the iteration: its models get every sample there is
@@ -324,10 +331,20 @@ class RsTsmcLearner(LearnerBase):
         built = None
         if len(data) > 2:
             built = self.critic.models(w, self._candidates(w), final=False, t_end=t_slot)
-        if built is None:
+        if built is None:  # a gap, or the window's period is not known yet: try again soon
             self._ahead = []
+            self._ahead_seen -= max(0, c.rebuild - RETRY_SAMPLES)
             return
-        self._ahead = self.critic.runs_for(built, self._ahead)
+        if len(self._pool) > 4 * len(built.models):  # bounded: the oldest ones go
+            for key in list(self._pool)[: len(self._pool) - 4 * len(built.models)]:
+                del self._pool[key]
+        # new runs only at the slot's first build: a hypothesis that moved since moves with the
+        # data (the gravity fit, the lean share), and a new start would not last to the
+        # iteration; the runs it left stay in the pool, where they stopped
+        self._ahead = self.critic.runs_for(built, self._pool, fresh=not self._pool)
+        if last:  # no later tick before the iteration: its steps now
+            for run in self._ahead:
+                run.advance(c.steps)
 
     def _advance_job(self) -> None:
         job = self._job

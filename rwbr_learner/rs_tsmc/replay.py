@@ -96,6 +96,14 @@ class BuildMemo:
             self._arrays[key] = np.ascontiguousarray(seq, dtype=np.float64)
         return self._arrays[key]
 
+    def agreed(self, a: object, b: object, k: int, check: Callable[[], bool]) -> bool:
+        """``check()``, once per pair of objects and ``k`` (parts the models share)."""
+        key = (id(a), id(b), -1 - k)
+        if key not in self._prefix:
+            self._keep += [a, b]
+            self._prefix[key] = check()
+        return self._prefix[key]
+
     def same_prefix(self, a: Steps | None, b: Steps | None, k: int) -> bool:
         """:func:`same_prefix`, once per pair of sequences and ``k``."""
         key = (id(a), id(b), k)
@@ -262,9 +270,13 @@ class MotorEnvelope:
         scalars = ("mg", "jm", "inv_i2", "dt", "speed_limit", "cut_share")
         if not all(same_bits(getattr(self, n), getattr(other, n)) for n in scalars):
             return False
-        return self.rec.keys() == other.rec.keys() and all(
-            same_prefix(self.rec[n], other.rec[n], k, memo) for n in self.rec
-        )
+
+        def rec_agrees() -> bool:
+            return self.rec.keys() == other.rec.keys() and all(
+                same_prefix(self.rec[n], other.rec[n], k, memo) for n in self.rec
+            )
+
+        return rec_agrees() if memo is None else memo.agreed(self.rec, other.rec, k, rec_agrees)
 
     def take_state(self, other: MotorEnvelope) -> None:
         """Go on from ``other``'s state, its arrays taken over (a run moved onto this term:
@@ -353,9 +365,17 @@ class ReplayModel:
         replay of this model does: the same inputs to the bit on those steps (a run's state
         after k steps depends on nothing else, so a run may go on with ``other``:
         :meth:`ReplayRun.rebase`). A plant term without an ``agrees`` method never agrees."""
+        memo = BuildMemo() if memo is None else memo
         if not (
-            self.window.agrees(other.window, k, memo)
-            and self.policies.agrees(other.policies, k, memo)
+            memo.agreed(
+                self.window, other.window, k, lambda: self.window.agrees(other.window, k, memo)
+            )
+            and memo.agreed(
+                self.policies,
+                other.policies,
+                k,
+                lambda: self.policies.agrees(other.policies, k, memo),
+            )
             and self.loop == other.loop
             and len(self.plant) == len(other.plant)
             and (self.motor is None) == (other.motor is None)

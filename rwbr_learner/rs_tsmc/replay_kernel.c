@@ -1,7 +1,8 @@
-/* The replay of rwbr_learner/rs_tsmc/replay.py (ReplayRun.advance) in C: the same arithmetic in
- * the same order, one candidate column at a time, so that its results equal numpy's to the last
- * bit (numpy's float64 sin, cos and pow are the C library's; maximum, minimum and interp follow
- * numpy's definitions below). Built with -ffp-contract=off: no fused multiply-add.
+/* The replay of rwbr_learner/rs_tsmc/replay.py (ReplayRun.advance) in C: each candidate column's
+ * arithmetic in numpy's order, so that its results equal numpy's to the last bit (numpy's
+ * float64 sin, cos and pow are the C library's, and glibc's sincos gives sin's and cos's bits;
+ * maximum, minimum and interp follow numpy's definitions below). Built with -ffp-contract=off:
+ * no fused multiply-add.
  *
  * Columns whose whole state is equal (to the bit) and that replay the same plant hypothesis
  * compute the same numbers until their schedules give different corrections, so they are
@@ -9,6 +10,7 @@
  * correction differs; it then goes on from the group's state. Each column's arithmetic is
  * exactly its own, so the results are those of one column at a time.
  * Tests: tests/core/test_replay_kernel.py (equal to the numpy loop, bit for bit). */
+#define _GNU_SOURCE /* sincos */
 #include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
@@ -159,6 +161,12 @@ static void run_group(Ctx *x, ReplayState *st, int32_t b, int32_t e, Col c, int3
     const double h_gain = a->dt * a->inv_i2;
     const int32_t rep = x->idx[b];
     const double beta = a->beta ? a->beta[rep] : 0.0, gamma = a->gamma ? a->gamma[rep] : 0.0;
+    int has_gravity = 0, has_hold = 0;
+    for (int32_t t = 0; t < a->n_terms; t++) {
+        has_gravity |= a->terms[t] == TERM_GRAVITY;
+        has_hold |= a->terms[t] == TERM_HOLD;
+    }
+    const int both_trig = has_gravity && has_hold;
     for (int32_t k = k0; k < k1; k++) {
         int tick = 0;
         if (hp) {
@@ -198,16 +206,20 @@ static void run_group(Ctx *x, ReplayState *st, int32_t b, int32_t e, Col c, int3
             tick = e - b > 1;
         }
         double rate = u + a->d[k];
+        /* sin and cos of x1 at once where both terms read them (glibc's sincos gives sin's and
+         * cos's bits: tests/core/test_replay_kernel.py) */
+        double sin_x1 = 0.0, cos_x1 = 0.0;
+        if (both_trig) sincos(x1, &sin_x1, &cos_x1);
         for (int32_t t = 0; t < a->n_terms; t++) {
             switch (a->terms[t]) {
             case TERM_INPUT_GAIN:
                 rate += beta * (u - a->u_rec[k]);
                 break;
             case TERM_GRAVITY:
-                rate += gamma * (sin(x1) - a->sin_rec[k]);
+                rate += gamma * ((both_trig ? sin_x1 : sin(x1)) - a->sin_rec[k]);
                 break;
             case TERM_HOLD:
-                rate += a->hold_coef * (cos(x1) * x2 - a->hold_rec[k]);
+                rate += a->hold_coef * ((both_trig ? cos_x1 : cos(x1)) * x2 - a->hold_rec[k]);
                 break;
             case TERM_MOTOR: {
                 double phi_d = a->m_phi_d[k], lo, hi;

@@ -175,3 +175,26 @@ def test_a_bad_look_ahead_setting_is_refused():
         LookaheadConfig(steps=-1)
     with pytest.raises(ValueError, match="rebuild"):
         LookaheadConfig(rebuild=0)
+
+
+def test_no_look_ahead_model_is_built_while_the_window_period_is_open():
+    """With samples stamped in real time (jitter), the final window's median period is not known
+    before it is complete, so a look-ahead run could never be continued: none is built."""
+    from rwbr_control.tsmc import KappaBounds, TsmcGains
+    from rwbr_learner.rs_tsmc.actor import ActorConfig, ScheduleFamily
+    from rwbr_learner.rs_tsmc.critic import Candidates, ReplayCritic, ReplayCriticConfig, Window
+
+    def critic() -> ReplayCritic:
+        loop = replay.ClosedLoop(TsmcGains())
+        return ReplayCritic(ReplayCriticConfig(), loop, NOMINAL_PARAMS, 0.1)
+
+    fam = ScheduleFamily(ActorConfig(), KappaBounds())
+    cand = Candidates(fam.grid, fam.outputs, fam.distinct, 0.2, 0.0, 0.04)
+    t = 0.02 * np.arange(300)
+    w = Window(t, 0.2 * np.cos(t), -0.2 * np.sin(t), -0.2 * np.cos(t))
+    t_end = float(t[-1]) + 1.0
+    assert critic().models(w, cand, final=False, t_end=t_end) is not None  # a clean grid
+    jitter = np.random.default_rng(1).uniform(-1e-4, 1e-4, len(t))
+    jittered = dataclasses.replace(w, t=t + jitter)
+    assert critic().models(jittered, cand, final=False, t_end=t_end) is None
+    assert critic().models(jittered, cand) is not None  # the evaluation itself reads it
