@@ -152,6 +152,24 @@ typedef struct {
     int32_t top;
 } Ctx;
 
+/* Move the columns of idx[g+1..e) whose correction equals idx[g]'s next to it (with their
+ * corrections); the end of that run. */
+static int32_t gather(Ctx *x, int32_t g, int32_t e) {
+    int32_t end = g + 1;
+    for (int32_t j = g + 1; j < e; j++) {
+        if (same_bits(x->pend[j], x->pend[g])) {
+            int32_t ti = x->idx[end];
+            double tp = x->pend[end];
+            x->idx[end] = x->idx[j];
+            x->pend[end] = x->pend[j];
+            x->idx[j] = ti;
+            x->pend[j] = tp;
+            end++;
+        }
+    }
+    return end;
+}
+
 /* Replay the group idx[b..e) from state c at step k0 to k1; a column whose correction at a
  * learner tick differs from the group's first column's leaves with its own copy of the state. */
 static void run_group(Ctx *x, ReplayState *st, int32_t b, int32_t e, Col c, int32_t k0,
@@ -247,32 +265,9 @@ static void run_group(Ctx *x, ReplayState *st, int32_t b, int32_t e, Col c, int3
         if (tick) {
             /* the columns whose correction differs from the first one's leave the group,
              * in groups of equal corrections, from the state after this step */
-            int32_t keep = b + 1;
-            for (int32_t j = b + 1; j < e; j++) {
-                if (same_bits(x->pend[j], x->pend[b])) {
-                    int32_t ti = x->idx[keep];
-                    double tp = x->pend[keep];
-                    x->idx[keep] = x->idx[j];
-                    x->pend[keep] = x->pend[j];
-                    x->idx[j] = ti;
-                    x->pend[j] = tp;
-                    keep++;
-                }
-            }
-            int32_t g = keep;
+            int32_t keep = gather(x, b, e), g = keep;
             while (g < e) {
-                int32_t end = g + 1;
-                for (int32_t j = g + 1; j < e; j++) {
-                    if (same_bits(x->pend[j], x->pend[g])) {
-                        int32_t ti = x->idx[end];
-                        double tp = x->pend[end];
-                        x->idx[end] = x->idx[j];
-                        x->pend[end] = x->pend[j];
-                        x->idx[j] = ti;
-                        x->pend[j] = tp;
-                        end++;
-                    }
-                }
+                int32_t end = gather(x, g, e);
                 Task *tk = &x->stack[x->top++];
                 tk->b = g;
                 tk->e = end;

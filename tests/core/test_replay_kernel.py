@@ -11,29 +11,15 @@ import dataclasses
 import numpy as np
 import pytest
 from kernel_helpers import library_is_off_with
+from replay_helpers import episode_models
 
 import rwbr_learner.rs_tsmc.replay as replay
 from rwbr_learner.rs_tsmc.replay_native import library
 from rwbr_sim.actuator import PROFILES
-from rwbr_tools.episode import EpisodeConfig, run_episode
+from rwbr_tools.episode import EpisodeConfig
 
 STATE = ("x1", "x2", "env", "kap", "cost", "peak")
 MOTOR = ("h", "w", "peak_w", "cuts", "steps")
-
-
-def _models(monkeypatch: pytest.MonkeyPatch, cfg: EpisodeConfig) -> list[replay.ReplayModel]:
-    """Every replay model an episode builds (each one before any replay ran on it)."""
-    seen: list[replay.ReplayModel] = []
-    orig = replay.ReplayRun.__init__
-
-    def spy(self: replay.ReplayRun, model: replay.ReplayModel, *args, **kwargs) -> None:
-        seen.append(copy.deepcopy(model))
-        orig(self, model, *args, **kwargs)
-
-    monkeypatch.setattr(replay.ReplayRun, "__init__", spy)
-    run_episode(cfg)
-    monkeypatch.undo()
-    return seen
 
 
 def _same(a: replay.ReplayRun, b: replay.ReplayRun) -> None:
@@ -58,7 +44,7 @@ def test_the_kernel_is_built_here():
 def test_kernel_equals_the_numpy_loop_bit_for_bit(monkeypatch, case, motor):
     cfg = EpisodeConfig(case=case, controller="rs-tsmc", duration=24.0)
     cfg = dataclasses.replace(cfg, limits=PROFILES[motor])
-    models = _models(monkeypatch, cfg)
+    models = episode_models(monkeypatch, cfg)
     assert len(models) >= 3
     for m in models:
         ref = replay.ReplayRun(copy.deepcopy(m), native=False)
@@ -79,7 +65,7 @@ def test_kernel_equals_the_numpy_loop_bit_for_bit(monkeypatch, case, motor):
 
 
 def test_a_term_the_kernel_does_not_know_runs_in_numpy(monkeypatch):
-    (m, *_) = _models(monkeypatch, EpisodeConfig(case=1, controller="rs-tsmc", duration=6.0))
+    (m, *_) = episode_models(monkeypatch, EpisodeConfig(case=1, controller="rs-tsmc", duration=6.0))
 
     @dataclasses.dataclass(frozen=True)
     class Drag:  # a user's own plant term: -c x2
@@ -101,7 +87,7 @@ def test_the_kernel_can_be_switched_off():
 
 
 def test_a_per_step_array_shorter_than_the_replay_is_refused_not_read_past(monkeypatch):
-    (m, *_) = _models(monkeypatch, EpisodeConfig(case=1, controller="rs-tsmc", duration=6.0))
+    (m, *_) = episode_models(monkeypatch, EpisodeConfig(case=1, controller="rs-tsmc", duration=6.0))
     gain = next(t for t in m.plant if isinstance(t, replay.InputGain))
     short = dataclasses.replace(gain, u_rec=list(gain.u_rec)[:-5])
     bad = dataclasses.replace(m, plant=tuple(short if t is gain else t for t in m.plant))

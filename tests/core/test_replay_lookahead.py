@@ -10,6 +10,7 @@ import dataclasses
 
 import numpy as np
 import pytest
+from replay_helpers import episode_models
 
 import rwbr_learner.rs_tsmc.replay as replay
 import rwbr_learner.rs_tsmc.replay_native as replay_native
@@ -29,18 +30,9 @@ def _without_lookahead(cfg: EpisodeConfig) -> EpisodeConfig:
 
 
 def _final_models(monkeypatch: pytest.MonkeyPatch, cfg: EpisodeConfig) -> list[replay.ReplayModel]:
-    """The models of every evaluation an episode runs (one per hypothesis), as built."""
-    seen: list[replay.ReplayModel] = []
-    orig = replay.ReplayRun.__init__
-
-    def spy(self: replay.ReplayRun, model: replay.ReplayModel, *args, **kwargs) -> None:
-        seen.append(copy.deepcopy(model))
-        orig(self, model, *args, **kwargs)
-
-    monkeypatch.setattr(replay.ReplayRun, "__init__", spy)
-    run_episode(_without_lookahead(cfg))
-    monkeypatch.undo()
-    return [m for m in seen if len(m.window.d_star) > 300]
+    """The models of every full evaluation an episode runs without the look-ahead."""
+    models = episode_models(monkeypatch, _without_lookahead(cfg))
+    return [m for m in models if len(m.window.d_star) > 300]
 
 
 def _cut(seq, k: int):
