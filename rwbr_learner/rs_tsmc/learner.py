@@ -21,7 +21,9 @@ laws do not learn). One learner tick:
    (:meth:`~rwbr_learner.rs_tsmc.replay.ReplayRun.rebase`) and replays the other hypotheses from
    the start, so the result, and the tick it comes at, are those without the look-ahead, to the
    bit (``tests/core/test_replay_lookahead.py``): it only moves work out of the iteration's
-   ticks.
+   ticks. New runs start only at a slot's first build (a hypothesis that moved since moves
+   with the data), and nothing is built while the samples so far do not decide the final
+   window's control period (real-time stamps with jitter).
 
 The paper's critic W_c (eq. 20) is fitted to the same window for telemetry
 (:mod:`~rwbr_learner.rs_tsmc.paper_critic`). Tests: ``tests/core/test_learner_parts.py``,
@@ -173,7 +175,6 @@ class RsTsmcLearner(LearnerBase):
         self._pool: dict[tuple[float, ...], ReplayRun] = {}
         self._ahead_slot = -1  # the iteration they are for
         self._ahead_seen = 0  # SampleWindow.added when their models were built
-        self._t = 0.0  # the last tick's time
         self.last_cost = math.nan
         self.improvement = 0.0
         self.w_c = np.zeros(7)
@@ -192,7 +193,6 @@ class RsTsmcLearner(LearnerBase):
         latest), so the correction is out before the heavy work and the result is the same."""
         self.improve()
         t0 = time.perf_counter()
-        self._t = t
         rows = self.samples.rows
         x1, w, phi_d = 0.0, math.nan, 0.0
         if rows:
