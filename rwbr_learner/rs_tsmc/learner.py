@@ -21,9 +21,12 @@ laws do not learn). One learner tick:
    (:meth:`~rwbr_learner.rs_tsmc.replay.ReplayRun.rebase`) and replays the other hypotheses from
    the start, so the result, and the tick it comes at, are those without the look-ahead, to the
    bit (``tests/core/test_replay_lookahead.py``): it only moves work out of the iteration's
-   ticks. New runs start only at a slot's first build (a hypothesis that moved since moves
-   with the data), and nothing is built while the samples so far do not decide the final
-   window's control period (real-time stamps with jitter).
+   ticks. New runs start only at a slot's first build and at the last tick before the
+   iteration, whose models are the iteration's but for the tail (a hypothesis that moved in
+   between moves with the data); that tick replays a share of the work left as one more chunk
+   of the evaluation (``tests/core/test_replay_lookahead.py::
+   test_every_iteration_goes_on_from_a_look_ahead_run``). Nothing is built while the samples
+   so far do not decide the final window's control period (real-time stamps with jitter).
 
 The paper's critic W_c (eq. 20) is fitted to the same window for telemetry
 (:mod:`~rwbr_learner.rs_tsmc.paper_critic`). Tests: ``tests/core/test_learner_parts.py``,
@@ -34,10 +37,8 @@ from __future__ import annotations
 
 import math
 import time
-from collections import deque
 
 import numpy as np
-from numpy.typing import NDArray
 
 from rwbr_common.model import NOMINAL_PARAMS, RwbrParams
 from rwbr_common.run_settings import COST, FALL_ANGLE
@@ -45,7 +46,14 @@ from rwbr_control.tsmc import KappaBounds, TsmcGains
 from rwbr_learner.base import ControlSample, LearnerBase, LearnerOutput
 from rwbr_learner.rs_tsmc.actor import Envelope, ScheduleFamily
 from rwbr_learner.rs_tsmc.config import RsTsmcConfig
-from rwbr_learner.rs_tsmc.critic import Candidates, CriticJob, ReplayCritic, Window
+from rwbr_learner.rs_tsmc.critic import (
+    FIRST_CHUNK,
+    Candidates,
+    CriticJob,
+    ReplayCritic,
+    Window,
+    WindowModels,
+)
 from rwbr_learner.rs_tsmc.paper_critic import fit_paper_critic
 from rwbr_learner.rs_tsmc.replay import ClosedLoop, ReplayRun
 from rwbr_learner.rs_tsmc.replay_native import library
@@ -61,44 +69,78 @@ WINDOW_COLUMNS = ("t", "x1", "x2", "s", "u", "theta_dot", "phi_d", "tau")
 
 
 class SampleWindow:
-    """The recent samples (:data:`WINDOW_COLUMNS`), ``keep`` s of them."""
+    """The recent samples (:data:`WINDOW_COLUMNS`), ``keep`` s of them, as rows of one float64
+    array: appended at its end, dropped from its start, moved to the front when the end is
+    reached (grown only when more than half of it is kept), so that reading a window is a slice
+    rather than a list of tuples turned into an array. Every read returns a copy: a later sample
+    may move the rows (tests/core/test_learner.py::test_sample_window_keeps_and_reads_the_rows)."""
 
-    def __init__(self, keep: float) -> None:
+    #: the most rows kept, whatever the sample rate (the oldest go first beyond it)
+    MAX_ROWS = 1 << 17
+
+    def __init__(self, keep: float, capacity: int = 256) -> None:
         self.keep = keep
-        self.rows: deque[tuple[float, ...]] = deque()
+        self._buf = np.empty((max(2, capacity), len(WINDOW_COLUMNS)))
+        self._lo = self._hi = 0  # the rows kept are _buf[_lo:_hi]
         self.added = 0  # samples added since the start
+
+    def __len__(self) -> int:
+        return self._hi - self._lo
 
     def add(self, smp: ControlSample) -> None:
         self.added += 1
-        self.rows.append((smp.t, smp.x1, smp.x2, smp.s, smp.u, smp.theta_dot, smp.phi_d, smp.tau))
-        while self.rows and self.rows[0][0] < smp.t - self.keep:
-            self.rows.popleft()
+        if self._hi == len(self._buf):
+            if len(self) >= self.MAX_ROWS:
+                self._lo = self._hi - self.MAX_ROWS // 2
+            n = len(self)
+            if 2 * n > len(self._buf):
+                grown = np.empty((2 * len(self._buf), len(WINDOW_COLUMNS)))
+                grown[:n] = self._buf[self._lo : self._hi]
+                self._buf = grown
+            else:
+                self._buf[:n] = self._buf[self._lo : self._hi]
+            self._lo, self._hi = 0, n
+        self._buf[self._hi] = (
+            smp.t,
+            smp.x1,
+            smp.x2,
+            smp.s,
+            smp.u,
+            smp.theta_dot,
+            smp.phi_d,
+            smp.tau,
+        )
+        self._hi += 1
+        t = self._buf[self._lo : self._hi, 0]
+        self._lo += int(np.searchsorted(t, smp.t - self.keep, side="left"))
+
+    def newest(self) -> tuple[float, ...] | None:
+        """The last sample's row, None before the first."""
+        return tuple(self._buf[self._hi - 1].tolist()) if self._hi > self._lo else None
 
     def span(self) -> float:
         """Seconds from the oldest sample kept to the newest."""
-        return (self.rows[-1][0] - self.rows[0][0]) if self.rows else 0.0
+        return float(self._buf[self._hi - 1, 0] - self._buf[self._lo, 0]) if len(self) else 0.0
 
     def recent(self, seconds: float) -> np.ndarray:
         """The samples of the last ``seconds`` and the one just before, oldest first (rows)."""
-        out = []
-        if self.rows:
-            t_end = self.rows[-1][0] - seconds
-            for smp in reversed(self.rows):
-                out.append(smp)
-                if smp[0] <= t_end:
-                    break
-        return np.array(out[::-1]).reshape(-1, len(WINDOW_COLUMNS))
+        t = self._buf[self._lo : self._hi, 0]
+        if len(t) == 0:
+            return np.empty((0, len(WINDOW_COLUMNS)))
+        # from the newest sample at or before the newest's time less ``seconds`` (none: all)
+        i = int(np.searchsorted(t, t[-1] - seconds, side="right")) - 1
+        return self._buf[self._lo + max(i, 0) : self._hi].copy()
 
     def last(self, seconds: float) -> np.ndarray:
         """The samples of the last ``seconds`` (rows)."""
-        data: NDArray[np.float64] = np.array(self.rows)
-        rows: NDArray[np.float64] = data[data[:, 0] >= data[-1, 0] - seconds]
+        t = self._buf[self._lo : self._hi, 0]
+        rows: np.ndarray = self._buf[self._lo : self._hi][t >= t[-1] - seconds]
         return rows
 
     def since(self, t0: float) -> np.ndarray:
         """The samples taken at ``t0`` or later (rows)."""
-        data: NDArray[np.float64] = np.array(self.rows).reshape(-1, len(WINDOW_COLUMNS))
-        rows: NDArray[np.float64] = data[data[:, 0] >= t0]
+        t = self._buf[self._lo : self._hi, 0]
+        rows: np.ndarray = self._buf[self._lo : self._hi][t >= t0]
         return rows
 
 
@@ -193,10 +235,10 @@ class RsTsmcLearner(LearnerBase):
         latest), so the correction is out before the heavy work and the result is the same."""
         self.improve()
         t0 = time.perf_counter()
-        rows = self.samples.rows
+        newest = self.samples.newest()
         x1, w, phi_d = 0.0, math.nan, 0.0
-        if rows:
-            t_s, x1, _, s, _, w, phi_d = rows[-1][:7]
+        if newest is not None:
+            t_s, x1, _, s, _, w, phi_d = newest[:7]
             self.envelope.update(s, t_s, t)
             self.shield.observe(x1)
         self._tick_lean = self._recent_lean()
@@ -207,7 +249,8 @@ class RsTsmcLearner(LearnerBase):
         # seconds of data are in), so the warm-up does not shift every later iteration against
         # the disturbance (tests/core/test_learner.py::test_iterations_fall_on_the_refit_grid).
         slot = math.floor(t / self.cfg.refit_period + 1e-9)
-        refit = slot > self.last_slot and self.samples.span() >= self.cfg.warmup and len(rows) > 10
+        warm = self.samples.span() >= self.cfg.warmup and len(self.samples) > 10
+        refit = slot > self.last_slot and warm
         if refit:
             self.last_slot = slot
             # the data of this tick: improve() may run after more samples came in
@@ -314,9 +357,9 @@ class RsTsmcLearner(LearnerBase):
         if slot != self._ahead_slot:
             self._ahead, self._pool, self._ahead_slot, self._ahead_seen = [], {}, slot, 0
         t_slot = slot * self.cfg.refit_period
-        rows = self.samples.rows
+        newest = self.samples.newest()
         # the last tick before the iteration: its models get every sample there is
-        last = bool(rows) and rows[-1][0] + self.dt >= t_slot - 1e-6
+        last = newest is not None and newest[0] + self.dt >= t_slot - 1e-6
         new = self.samples.added - self._ahead_seen
         if not (new >= c.rebuild or (last and new > 0)) or (
             not last and not all(run.done for run in self._ahead)
@@ -338,13 +381,24 @@ class RsTsmcLearner(LearnerBase):
         if len(self._pool) > 4 * len(built.models):  # bounded: the oldest ones go
             for key in list(self._pool)[: len(self._pool) - 4 * len(built.models)]:
                 del self._pool[key]
-        # new runs only at the slot's first build: a hypothesis that moved since moves with the
-        # data (the gravity fit, the lean share), and a new start would not last to the
-        # iteration; the runs it left stay in the pool, where they stopped
-        self._ahead = self.critic.runs_for(built, self._pool, fresh=not self._pool)
-        if last:  # no later tick before the iteration: its steps now
-            for run in self._ahead:
-                run.advance(c.steps)
+        # new runs only at the slot's first build and at the last tick, whose models are the
+        # iteration's but for the tail: a hypothesis that moved in between moves with the data
+        # (the gravity fit, the lean share), and a run started then would not last to the
+        # iteration; the runs a build leaves stay in the pool, where they stopped
+        self._ahead = self.critic.runs_for(built, self._pool, fresh=last or not self._pool)
+        if last:  # no later tick before the iteration: its share of what is left, now
+            self._last_share(built)
+
+    def _last_share(self, built: WindowModels) -> None:
+        """The last tick's replay: ``lookahead.steps``, or more for a run that far from the
+        iteration's end (one that this build started), so the work left is shared as if this
+        tick were one more chunk of the evaluation, weighed as its first (it builds too)."""
+        recorded = built.models[0].window
+        final = len(recorded.d_star) + round(self.cfg.critic.tail / recorded.dt)
+        shares = 2 * FIRST_CHUNK + self.cfg.eval_chunks - 1
+        for run in self._ahead:
+            left = max(0, final - run.k)
+            run.advance(max(self.cfg.lookahead.steps, math.ceil(left * FIRST_CHUNK / shares)))
 
     def _advance_job(self) -> None:
         job = self._job

@@ -456,3 +456,39 @@ def test_iterations_fall_on_the_refit_grid():
                 last = it
     # each iteration is done eval_chunks (4) ticks of 0.04 s after its grid instant
     assert changed == pytest.approx([2.68, 4.16, 6.16, 8.16])
+
+
+def test_sample_window_keeps_and_reads_the_rows():
+    """SampleWindow against a list of every row: what it keeps (``keep`` s, at most MAX_ROWS)
+    and what recent, last and since read, through compactions and growth of its array; a read
+    is a copy that later samples do not change."""
+    from rwbr_learner.rs_tsmc.learner import SampleWindow
+
+    class Small(SampleWindow):
+        MAX_ROWS = 64
+
+    rng = np.random.default_rng(4)
+    win, small = SampleWindow(1.0, capacity=4), Small(1e9, capacity=4)
+    rows: list[tuple[float, ...]] = []
+    t = 0.0
+    first = None
+    for i in range(600):
+        t += float(rng.choice([0.02, 0.01, 0.05]))
+        x1, x2, s, u, w, phi_d, tau = rng.normal(size=7).tolist()
+        smp = ControlSample(t, x1, x2, s, 0.0, 0.0, u, 0.0, u, theta_dot=w, phi_d=phi_d, tau=tau)
+        win.add(smp)
+        small.add(smp)
+        rows.append((smp.t, smp.x1, smp.x2, smp.s, smp.u, smp.theta_dot, smp.phi_d, smp.tau))
+        kept = np.array([r for r in rows if r[0] >= t - 1.0])
+        assert len(win) == len(kept) and win.newest() == rows[-1]
+        assert win.span() == kept[-1, 0] - kept[0, 0]
+        assert np.array_equal(win.last(0.3), kept[kept[:, 0] >= t - 0.3])
+        assert np.array_equal(win.since(t - 0.5), kept[kept[:, 0] >= t - 0.5])
+        before = kept[kept[:, 0] <= t - 0.2]  # recent: and the newest sample at or before
+        start = len(before) - 1 if len(before) else 0
+        assert np.array_equal(win.recent(0.2), kept[start:])
+        assert len(small) <= Small.MAX_ROWS and small.newest() == rows[-1]
+        if i == 10:
+            first = win.recent(10.0)
+    assert first is not None and np.array_equal(first, np.array(rows[:11]))
+    assert SampleWindow(1.0).newest() is None and len(SampleWindow(1.0).recent(1.0)) == 0

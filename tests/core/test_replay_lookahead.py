@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 from replay_helpers import episode_models
 
+import rwbr_learner.rs_tsmc.critic as critic
 import rwbr_learner.rs_tsmc.replay as replay
 import rwbr_learner.rs_tsmc.replay_native as replay_native
 from rwbr_common.model import NOMINAL_PARAMS
@@ -190,3 +191,25 @@ def test_no_look_ahead_model_is_built_while_the_window_period_is_open():
     jittered = dataclasses.replace(w, t=t + jitter)
     assert critic().models(jittered, cand, final=False, t_end=t_end) is None
     assert critic().models(jittered, cand) is not None  # the evaluation itself reads it
+
+
+def test_every_iteration_goes_on_from_a_look_ahead_run(monkeypatch):
+    """The last tick before an iteration starts a run for each hypothesis the pool lacks (its
+    models are the iteration's but for the tail) and replays a share of it: every iteration
+    after the first goes on from a look-ahead run for every hypothesis, none from step 0, in
+    both cases on the paper's plant (the hypotheses move in the last samples of a few windows)."""
+    starts: list[list[int]] = []
+    evaluate = critic.ReplayCritic.evaluate
+
+    def spy(self: critic.ReplayCritic, *args, **kwargs) -> critic.CriticJob | None:
+        job = evaluate(self, *args, **kwargs)
+        if job is not None:
+            starts.append([run.k for run in job.runs])  # where each replay starts
+        return job
+
+    monkeypatch.setattr(critic.ReplayCritic, "evaluate", spy)
+    for case in (1, 2):
+        starts.clear()
+        run_episode(EpisodeConfig(case=case, controller="rs-tsmc", duration=20.0))
+        assert len(starts) >= 9
+        assert all(k > 0 for ks in starts[1:] for k in ks), (case, starts)
