@@ -10,20 +10,18 @@ import dataclasses
 
 import numpy as np
 import pytest
-from replay_helpers import episode_models
+from replay_helpers import NO_LOOKAHEAD, episode_models
 
 import rwbr_learner.rs_tsmc.critic as critic
 import rwbr_learner.rs_tsmc.replay as replay
 import rwbr_learner.rs_tsmc.replay_native as replay_native
 from rwbr_common.model import NOMINAL_PARAMS
-from rwbr_learner.config import LearnerConfig
-from rwbr_learner.rs_tsmc.config import LookaheadConfig, RsTsmcConfig
+from rwbr_learner.rs_tsmc.config import LookaheadConfig
 from rwbr_learner.rs_tsmc.critic import final_median
 from rwbr_sim.actuator import PROFILES
 from rwbr_tools.episode import EpisodeConfig, run_episode
 
 STATE = ("x1", "x2", "env", "kap", "cost", "peak")
-NO_LOOKAHEAD = LearnerConfig(rs_tsmc=RsTsmcConfig(lookahead=LookaheadConfig(steps=0)))
 
 
 def _without_lookahead(cfg: EpisodeConfig) -> EpisodeConfig:
@@ -31,8 +29,8 @@ def _without_lookahead(cfg: EpisodeConfig) -> EpisodeConfig:
 
 
 def _final_models(monkeypatch: pytest.MonkeyPatch, cfg: EpisodeConfig) -> list[replay.ReplayModel]:
-    """The models of every full evaluation an episode runs without the look-ahead."""
-    models = episode_models(monkeypatch, _without_lookahead(cfg))
+    """The models of every full evaluation of an episode (run without the look-ahead)."""
+    models = episode_models(monkeypatch, cfg)
     return [m for m in models if len(m.window.d_star) > 300]
 
 
