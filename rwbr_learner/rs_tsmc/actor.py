@@ -96,6 +96,8 @@ class ScheduleFamily:
         ]
         #: one candidate per row
         self.grid = np.array(rows, dtype=float)
+        #: the last :meth:`distinct` answer, by the bits of the rows it was asked for
+        self._distinct: tuple[tuple[object, ...], np.ndarray, np.ndarray] | None = None
 
     def initial(self) -> np.ndarray:
         """The policy before any iteration (plain TSMC)."""
@@ -117,13 +119,21 @@ class ScheduleFamily:
     def distinct(self, theta: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """The rows of ``theta`` that give different outputs, and for each row of ``theta`` the
         index of its distinct row (a constant, lo = hi, is the same whatever its breakpoints):
-        the critic replays each distinct policy once."""
+        the critic replays each distinct policy once. The last answer is kept (read-only):
+        the critic asks again for the same rows at every build until the policy changes."""
+        memo = self._distinct
+        if memo is not None and memo[0] == (theta.shape, theta.dtype.str, theta.tobytes()):
+            return memo[1], memo[2]
         key = np.where((theta[:, 0] == theta[:, 1])[:, None], theta * [1, 1, 0, 0], theta)
         _, first, inverse = np.unique(key, axis=0, return_index=True, return_inverse=True)
         order = np.argsort(first)  # the distinct rows in their first order
         rank = np.empty_like(order)
         rank[order] = np.arange(len(order))
-        return theta[first[order]], rank[inverse.reshape(-1)]
+        unique, index = theta[first[order]], rank[inverse.reshape(-1)]
+        for a in (unique, index):
+            a.flags.writeable = False
+        self._distinct = ((theta.shape, theta.dtype.str, theta.tobytes()), unique, index)
+        return unique, index
 
     def contains(self, theta: np.ndarray) -> bool:
         """True if every output of ``theta`` lies in K (lo and hi inside the bounds)."""

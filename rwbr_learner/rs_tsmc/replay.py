@@ -65,7 +65,7 @@ def same_bits(a: object, b: object) -> bool:
     equals only itself): what the replay computes from them is then the same to the bit."""
     x = np.ascontiguousarray(a, dtype=np.float64)
     y = np.ascontiguousarray(b, dtype=np.float64)
-    return x.shape == y.shape and bool(np.array_equal(x.view(np.int64), y.view(np.int64)))
+    return x.shape == y.shape and x.tobytes() == y.tobytes()
 
 
 class BuildMemo:
