@@ -63,6 +63,8 @@ from rwbr_sim.actuator import ActuatorLimits
 
 #: samples after which a look-ahead build that could not be made is tried again
 RETRY_SAMPLES = 10
+#: the last tick's share of an iteration's work, in the weights of CriticJob's chunks
+LAST_SHARE = 1.0
 
 #: The columns of a :class:`SampleWindow` row.
 WINDOW_COLUMNS = ("t", "x1", "x2", "s", "u", "theta_dot", "phi_d", "tau")
@@ -386,19 +388,24 @@ class RsTsmcLearner(LearnerBase):
         # (the gravity fit, the lean share), and a run started then would not last to the
         # iteration; the runs a build leaves stay in the pool, where they stopped
         self._ahead = self.critic.runs_for(built, self._pool, fresh=last or not self._pool)
-        if last:  # no later tick before the iteration: its share of what is left, now
-            self._last_share(built)
+        if last:  # no later tick before the iteration: its steps now
+            # with the slot's sample in, the models are the iteration's but for the tail: a
+            # share of what is left; else (a sample short) only the usual steps
+            complete = newest is not None and newest[0] >= t_slot - 1e-6
+            self._last_share(built, complete)
 
-    def _last_share(self, built: WindowModels) -> None:
-        """The last tick's replay: ``lookahead.steps``, or more for a run that far from the
-        iteration's end (one that this build started), so the work left is shared as if this
-        tick were one more chunk of the evaluation, weighed as its first (it builds too)."""
+    def _last_share(self, built: WindowModels, complete: bool) -> None:
+        """The last tick's replay: ``lookahead.steps``; with ``complete`` data more for a run
+        that far from the iteration's end (one that this build started), so the work left is
+        shared as if this tick were one more full chunk of the evaluation (:data:`LAST_SHARE`:
+        its chunks then replay about an eighth less than with it a half chunk)."""
         recorded = built.models[0].window
         final = len(recorded.d_star) + round(self.cfg.critic.tail / recorded.dt)
-        shares = 2 * FIRST_CHUNK + self.cfg.eval_chunks - 1
+        shares = LAST_SHARE + FIRST_CHUNK + self.cfg.eval_chunks - 1
         for run in self._ahead:
             left = max(0, final - run.k)
-            run.advance(max(self.cfg.lookahead.steps, math.ceil(left * FIRST_CHUNK / shares)))
+            share = math.ceil(left * LAST_SHARE / shares) if complete else 0
+            run.advance(max(self.cfg.lookahead.steps, share))
 
     def _advance_job(self) -> None:
         job = self._job
