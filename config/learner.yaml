@@ -36,6 +36,8 @@
             'on': true
             speed_share: 0.8
             cut_share: 0.02
+            heavy_gravity: 3.0
+            heavy_fade: 2.0
         actor:
           env_tau: 0.2
           falling: true

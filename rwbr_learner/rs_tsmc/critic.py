@@ -19,7 +19,11 @@ Rules (each a group of :class:`ReplayCriticConfig`):
 * **The motor** (``motor``): with a real wheel motor (rwbr_sim.actuator), each candidate's
   wheel speed and torque are replayed through the motor's envelope
   (:class:`~rwbr_learner.rs_tsmc.replay.MotorEnvelope`), and a candidate the motor cannot follow
-  (its wheel near the no-load speed, its torque cut often) is refused.
+  (its wheel near the no-load speed, its torque cut often) is refused. While the fit reads
+  less than ``motor.heavy_fade``, every candidate is also replayed under a heavier plant,
+  gamma + ``motor.heavy_gravity`` (1 - gamma / heavy_fade): the fit reads gravity only once
+  the robot has leant, and with a real motor a lean under low gains on a heavy plant costs
+  the torque margin before the fit can see it (``test_critic_heavy_gravity_*``).
 * **Stabilising gravity** (``stabilising_gravity``): while the fit reads less than ``fade``, a
   further hypothesis gamma - spread (1 - gamma / fade), weighed in by the window's share of
   samples beyond ``lean_x1`` (ramped over ``lean_share``); regrets combined by mean.
@@ -114,12 +118,18 @@ class MotorReplayConfig:
     on: bool = True  # replay the motor's envelope (with a real motor; the ideal one has none)
     speed_share: float = 0.8  # a candidate whose wheel reaches this share of w0 is refused
     cut_share: float = 0.02  # ... or whose torque the envelope cuts on more than this share
+    #: 1/s^2: the heavier-plant hypothesis gamma + heavy_gravity (1 - gamma / heavy_fade),
+    #: replayed with a real motor while the fit reads less than heavy_fade (0: off)
+    heavy_gravity: float = 3.0
+    heavy_fade: float = 2.0  # 1/s^2
 
     def __post_init__(self) -> None:
         if not (math.isfinite(self.speed_share) and 0.0 < self.speed_share <= 1.0):
             raise ValueError(f"speed_share must be in (0, 1], got {self.speed_share!r}")
         if not (math.isfinite(self.cut_share) and 0.0 <= self.cut_share <= 1.0):
             raise ValueError(f"cut_share must be in [0, 1], got {self.cut_share!r}")
+        non_negative("heavy_gravity", self.heavy_gravity)
+        positive("heavy_fade", self.heavy_fade)
 
 
 @dataclass(frozen=True)
@@ -380,7 +390,8 @@ class ReplayCritic:
         """The models (beta, gamma) every candidate is replayed under (rows): the input-gain
         hypotheses under the fitted gravity (``gamma``, None: :attr:`gamma`) and, while that
         is below ``fade``, under the stabilising one too, weighed in by ``lean_share`` (the
-        window's share of samples beyond ``lean_x1``)."""
+        window's share of samples beyond ``lean_x1``), and with a real motor, while it is below
+        ``motor.heavy_fade``, under a heavier plant."""
         if gamma is None:
             gamma = self.gamma
         betas = self.betas()
@@ -393,6 +404,11 @@ class ReplayCritic:
             fade *= min(1.0, max(0.0, (lean_share - s0) / (s1 - s0)))
         if fade > 0.0:
             gammas.append(gamma - fade)
+        mc = self.cfg.motor
+        if self.motor is not None and mc.heavy_gravity > 0.0:  # a real motor in the replay
+            heavy = mc.heavy_gravity * (1.0 - gamma / mc.heavy_fade)
+            if heavy > 0.0:
+                gammas.append(gamma + heavy)
         return np.array([(b, g) for g in gammas for b in betas], dtype=float)
 
     def _motor_rec(self, window: Window, n_tail: int, m: int) -> dict[str, Steps] | None:

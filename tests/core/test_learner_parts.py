@@ -1,16 +1,20 @@
 """The parts of RS-TSMC on their public interfaces: actor family, safety shield, selector, replay
 critic, the paper's critic (rules, not tuned numbers)."""
 
+import dataclasses
 import math
 
 import numpy as np
 import pytest
 
-from rwbr_common.model import NOMINAL_PARAMS
+from rwbr_common.model import NOMINAL_PARAMS, RwbrParams
 from rwbr_control.tsmc import KappaBounds, TsmcGains
+from rwbr_learner.config import LearnerConfig
 from rwbr_learner.rs_tsmc.actor import ActorConfig, Envelope, ScheduleFamily
+from rwbr_learner.rs_tsmc.config import RsTsmcConfig
 from rwbr_learner.rs_tsmc.critic import (
     Candidates,
+    MotorReplayConfig,
     ReplayCritic,
     ReplayCriticConfig,
     StabilisingGravityConfig,
@@ -27,6 +31,8 @@ from rwbr_learner.rs_tsmc.shield import (
     SafetyShield,
     ShieldConfig,
 )
+from rwbr_sim.actuator import PROFILES, ActuatorLimits
+from rwbr_tools.episode import EpisodeConfig, run_episode
 
 K = KappaBounds()
 
@@ -229,6 +235,47 @@ def test_critic_stabilising_hypothesis_is_weighed_in_only_where_the_robot_leant(
     assert sorted(set(always.hypotheses(0.0)[:, 1])) == [-8.0, 0.0]
     off = _critic(stabilising_gravity=StabilisingGravityConfig(spread=0.0))
     assert len(off.hypotheses(0.6)) == 3
+
+
+def test_critic_heavy_gravity_hypothesis_only_with_a_real_motor_and_fading_out():
+    motor = PROFILES["prototype"]
+    loop = ClosedLoop(TsmcGains())
+    crit = ReplayCritic(ReplayCriticConfig(), loop, NOMINAL_PARAMS, 0.1, motor)
+    gammas = []
+    for g in (0.0, 1.0, 2.0, 4.0):
+        crit.gamma = g
+        gammas.append(sorted(set(crit.hypotheses(0.0)[:, 1])))  # a calm window: no stabilising
+    # heavy_gravity 3, heavy_fade 2: gamma + 3 (1 - gamma / 2), gone from gamma = 2 on
+    assert gammas == [[0.0, 3.0], [1.0, 2.5], [2.0], [4.0]]
+    crit.gamma = 0.0
+    assert len(crit.hypotheses(0.0)) == 6  # three input gains under each gravity
+    assert len(_critic().hypotheses(0.0)) == 3  # the ideal motor: none
+    off = ReplayCriticConfig(motor=MotorReplayConfig(heavy_gravity=0.0))
+    assert len(ReplayCritic(off, loop, NOMINAL_PARAMS, 0.1, motor).hypotheses(0.0)) == 3
+    with pytest.raises(ValueError, match="heavy_gravity"):
+        MotorReplayConfig(heavy_gravity=-1.0)
+    with pytest.raises(ValueError, match="heavy_fade"):
+        MotorReplayConfig(heavy_fade=0.0)
+
+
+def test_critic_heavy_gravity_hypothesis_keeps_the_gains_up_on_a_heavy_plant():
+    """A plant of the +-15 % box, M +10 %, J -11 % (development seed 101, plant 94), with a
+    0.8 N m / 450 rad/s motor: the fit reads no gravity before the robot has leant, and without
+    the heavier-plant hypothesis the replay picks low gains and RS-TSMC costs more than TSMC."""
+    true = RwbrParams(J=0.03281819054431221, I2=0.0036406593257640725, M=0.28038670625485856)
+    base = EpisodeConfig(
+        case=1,
+        phi0=0.10288244077949721,
+        true_params=true,
+        limits=ActuatorLimits(max_torque=0.8, max_wheel_speed=450.0),
+    )
+    tsmc = run_episode(dataclasses.replace(base, controller="tsmc"))
+    on = run_episode(dataclasses.replace(base, controller="rs-tsmc"))
+    crit = ReplayCriticConfig(motor=MotorReplayConfig(heavy_gravity=0.0))
+    off_cfg = LearnerConfig(rs_tsmc=RsTsmcConfig(critic=crit))
+    off = run_episode(dataclasses.replace(base, controller="rs-tsmc", learner=off_cfg))
+    assert not (on.fell or off.fell or tsmc.fell)
+    assert on.V_c < 0.97 * tsmc.V_c < off.V_c
 
 
 def _window(gamma: float, kappa: float, n: int = 400) -> Window:
